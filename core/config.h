@@ -1,0 +1,74 @@
+#pragma once
+// YAML configuration, read with yaml-cpp into plain Options structs.
+//
+// Rules (ARCHITECTURE.md): a missing key keeps the struct's default; an
+// unknown key, a wrong type or an out-of-range value throws evtrack::Error
+// whose message names the file and the full key ("configs/x.yaml: key
+// 'tracker.max_iterations': expected an integer, got 'ten'"). Apps catch it
+// and exit non-zero.
+//
+// Pattern for an Options struct:
+//   struct FooOptions {
+//     double decay_s = 0.03;
+//     void Read(YamlReader& r) { r.Get("decay_s", &decay_s); r.Finish(); }
+//     bool Check(std::string* why) const;
+//   };
+#include <set>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/status.h"
+
+namespace evtrack {
+
+class YamlReader {
+ public:
+  // Loads `path`; throws Error naming the file if it is missing or malformed.
+  static YamlReader FromFile(const std::string& path);
+  static YamlReader FromString(const std::string& text, const std::string& name = "<string>");
+  YamlReader(YAML::Node node, std::string file, std::string prefix = "");
+
+  bool Has(const std::string& key) const;
+  // Reads an optional scalar/sequence key into *value (unchanged if absent).
+  // Supported: bool, int, int64_t, uint64_t, double, std::string, std::vector<double|int|std::string>.
+  template <typename T>
+  void Get(const std::string& key, T* value);
+  // Reads a required key; throws if absent.
+  template <typename T>
+  void GetRequired(const std::string& key, T* value) {
+    if (!Has(key)) Fail(key, "is required but missing");
+    Get(key, value);
+  }
+  // A nested map (empty reader if absent). Marks `key` as used.
+  YamlReader Child(const std::string& key);
+  // Throws for the first key of this map that no Get/Child asked for.
+  void Finish() const;
+  // Throws an out-of-range/invalid error for `key` with `why`.
+  [[noreturn]] void Fail(const std::string& key, const std::string& why) const;
+  // Marks `key` as known without reading it.
+  void Ignore(const std::string& key) { used_.insert(key); }
+
+  const std::string& file() const { return file_; }
+  std::string FullKey(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  const YAML::Node& node() const { return node_; }
+
+ private:
+  YAML::Node node_;
+  std::string file_;
+  std::string prefix_;
+  std::set<std::string> used_;
+};
+
+// Converts an Options struct's Check() into a thrown Error naming the file.
+template <typename Options>
+void CheckOrThrow(const Options& o, const std::string& file) {
+  std::string why;
+  if (!o.Check(&why)) throw Error(file + ": " + why);
+}
+
+// Emits YAML for the effective configuration of a run.
+std::string ToYamlString(const YAML::Node& node);
+
+}  // namespace evtrack

@@ -1,0 +1,1 @@
+evtrack_module(NAME costs DEPS evtrack::representations Ceres::ceres)

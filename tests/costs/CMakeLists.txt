@@ -1,0 +1,1 @@
+evtrack_test(NAME costs_tests DEPS evtrack::costs)

@@ -1,0 +1,1 @@
+evtrack_test(NAME representations_tests DEPS evtrack::representations)

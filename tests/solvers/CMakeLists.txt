@@ -1,0 +1,1 @@
+evtrack_test(NAME solvers_tests DEPS evtrack::solvers)
