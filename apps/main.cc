@@ -101,11 +101,12 @@ int main(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--")) break;
     if (argv[i][0] != '-' || argv[i][1] == '\0') continue;
-    if (!std::strcmp(argv[i], "-h") || FlagName(argv[i]) == "help") {
+    if (!std::strcmp(argv[i], "-h") || FlagName(argv[i]) == "help" || FlagName(argv[i]) == "helpfull") {
       PrintCommandHelp(*cmd, stdout);
       return 0;
     }
     std::string name = FlagName(argv[i]);
+    std::replace(name.begin(), name.end(), '-', '_');
     // Negative numbers as values (e.g. --start -1) are not flags.
     if (!name.empty() && (std::isdigit(static_cast<unsigned char>(name[0])) || name[0] == '.')) continue;
     bool ok = allowed.count(name) > 0;
@@ -116,11 +117,24 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  // gflags parses argv[1..] with the subcommand name as argv[0].
+  // gflags parses argv[1..] with the subcommand name as argv[0]. Dashes in
+  // flag names become underscores (--snapshot-at == --snapshot_at).
+  std::vector<std::string> storage;
+  storage.push_back("evtrack " + sub);
+  bool after_ddash = false;
+  for (int i = 2; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "--") after_ddash = true;
+    if (!after_ddash && arg.size() > 2 && arg[0] == '-') {
+      const size_t start = arg.find_first_not_of('-');
+      const size_t eq = arg.find('=');
+      for (size_t k = start; k < std::min(eq, arg.size()); ++k)
+        if (arg[k] == '-') arg[k] = '_';
+    }
+    storage.push_back(arg);
+  }
   std::vector<char*> args;
-  std::string prog = "evtrack " + sub;
-  args.push_back(&prog[0]);
-  for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+  for (std::string& s : storage) args.push_back(&s[0]);
   int n = static_cast<int>(args.size());
   char** a = args.data();
   gflags::SetUsageMessage(cmd->usage);
