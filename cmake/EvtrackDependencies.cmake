@@ -4,7 +4,11 @@ find_package(Ceres 2.0 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT EVTRACK_FIND_FOR_CONSUMER)
+  # HDF5 is a private dependency linked by absolute path: consumers need not find it
+  # (FindHDF5 also needs the C language enabled).
+  find_package(HDF5 REQUIRED COMPONENTS C)
+endif()
 find_package(Threads REQUIRED)
 
 # Debian's gflags ships no gflags::gflags target (only the `gflags` one, or

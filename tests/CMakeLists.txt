@@ -7,3 +7,7 @@ add_subdirectory(apps)
 if(EVTRACK_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+# `cmake --install` + find_package(evtrack) from a separate project.
+add_test(NAME Install.FindPackageConsumer
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.FindPackageConsumer PROPERTIES TIMEOUT 300)
