@@ -57,7 +57,9 @@ void PrintCommandHelp(const Command& c, FILE* out) {
     gflags::CommandLineFlagInfo info;
     if (!gflags::GetCommandLineFlagInfo(n.c_str(), &info)) continue;
     std::string def = info.type == "string" ? "\"" + info.default_value + "\"" : info.default_value;
-    std::fprintf(out, "  --%-16s %s (%s, default %s)\n", n.c_str(), info.description.c_str(), info.type.c_str(),
+    std::string shown = n;
+    std::replace(shown.begin(), shown.end(), '_', '-');
+    std::fprintf(out, "  --%-16s %s (%s, default %s)\n", shown.c_str(), info.description.c_str(), info.type.c_str(),
                  def.c_str());
   }
 }
