@@ -1,0 +1,86 @@
+#pragma once
+// Representation: an event representation that the tracker aligns a map onto
+// (time surface "ts", event map "em", or any class registered by name).
+//
+// Contract
+// - Built for ONE camera of a StereoRig (`side`, usually the left). Events are
+//   fed in RAW pixels of that camera, exactly as an EventSource delivers them
+//   (time-sorted, each event once, in order across calls). They are rectified
+//   internally through a per-raw-pixel lookup table (EventRectifier, see
+//   representations/event_rectifier.h): O(1) per event, each event lands on
+//   the nearest rectified pixel; no per-frame image remap.
+// - Build(t_ns) returns the NEGATIVE tracking image Ibar = 255 - G * I at t_ns
+//   in rectified pixels (0 = strong/recent events, 255 = blank), with the
+//   rectification validity mask. Only events with t <= t_ns are meant to be in
+//   it: feed events up to t_ns, then build (a TS cannot roll back a pixel that
+//   an event after t_ns has overwritten; it shows such a pixel as 255, i.e.
+//   "now").
+// - Memory is bounded: per-pixel state (TS) or the latest N events (EM).
+// - Not thread-safe; one instance per stream. The returned image is
+//   immutable and independent of later calls (safe to keep or share).
+//
+// Adding a representation: one class deriving from Representation, with a
+// static factory matching RepresentationFactory, plus one line in
+// representations/builtin_representations.cc (or a RegisterRepresentation
+// call from user code before the first CreateRepresentation).
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/config.h"
+#include "core/events.h"
+#include "representations/tracking_image.h"
+
+namespace evtrack {
+
+class Representation {
+ public:
+  virtual ~Representation() = default;
+  virtual std::string name() const = 0;  // "ts", "em", ...
+  // Feeds events of the rig's camera `side`, RAW pixels, time-sorted, each
+  // event exactly once, in order across calls. Events outside the raw sensor
+  // or rectifying outside the rectified image are counted but not used.
+  virtual void AddEvents(const EventView& events) = 0;
+  // The negative tracking image Ibar = 255 - G * I at time t_ns (events with
+  // t <= t_ns), rectified pixels, with validity mask. The image's t_ns() is
+  // the time the pose it yields should be stamped with: t_ns itself, except
+  // for an EM configured with `stamp: window_middle`.
+  virtual std::shared_ptr<const TrackingImage> Build(int64_t t_ns) = 0;
+  // The positive image I (0..255, row-major, rectified size; before any
+  // median/blur/negative) at t_ns, for export and tests.
+  virtual std::vector<float> BuildPositive(int64_t t_ns) = 0;
+  // Events passed to AddEvents so far (all of them, used or not).
+  virtual uint64_t events_added() const = 0;
+  // Rectified image size (the size of every image Build returns).
+  virtual int width() const = 0;
+  virtual int height() const = 0;
+};
+
+// Factory: `options` may be null (defaults), else a YAML map holding this
+// representation's keys; the factory reads every key and calls Finish(), so
+// an unknown key, a wrong type or an out-of-range value throws evtrack::Error
+// naming the file and the key.
+using RepresentationFactory = std::function<std::unique_ptr<Representation>(
+    YamlReader* options, const StereoRig& rig, CameraSide side)>;
+
+// Registers `name` (CHECK-fails on a duplicate name).
+void RegisterRepresentation(const std::string& name, RepresentationFactory factory);
+
+// name: "ts" or "em" (or any registered name). Throws evtrack::Error for an
+// unknown name (listing the known ones), bad options, or a rig without a
+// valid rectified camera.
+std::unique_ptr<Representation> CreateRepresentation(const std::string& name, YamlReader* options,
+                                                     const StereoRig& rig,
+                                                     CameraSide side = CameraSide::kLeft);
+
+// Registered names, sorted.
+std::vector<std::string> RepresentationNames();
+
+// Defined in builtin_representations.cc: the one list of built-in
+// registrations (called once, lazily, by the functions above).
+void RegisterBuiltinRepresentations();
+
+}  // namespace evtrack

@@ -1,0 +1,76 @@
+#pragma once
+// TimeSurface ("ts"): per rectified pixel the timestamp of its latest event;
+// at a query time t
+//   I(x) = 255 * exp(-(t - t_last(x)) / decay)   (0 where no event yet),
+// then optionally a median filter (the reference uses 3x3), then the
+// tracking image Ibar = 255 - G * I (Gaussian, 5x5 by default).
+//
+// Cost: AddEvents is O(1) per event (one LUT read, one store). Build is
+// O(W*H) per frame. Memory: one int64 per rectified pixel (~720 KB at
+// 346x260) plus scratch, independent of the stream length.
+// Pixels whose latest event is older than `cutoff` decays (exp(-cutoff)
+// < 1e-10 of full scale) are exactly 0.
+// The caller builds at a fixed rate (100 Hz in the paper and ESVO).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "representations/event_rectifier.h"
+#include "representations/image_ops.h"
+#include "representations/polarity_filter.h"
+#include "representations/representation.h"
+
+namespace evtrack {
+
+struct TimeSurfaceOptions {
+  double decay_s = 0.03;         // paper / ESVO: 30 ms
+  int blur_kernel = 5;           // odd; 1 = no blur (paper: 5x5)
+  double blur_sigma = 0.0;       // <= 0: from the size (OpenCV rule; 5 -> binomial 1 4 6 4 1)
+  std::string polarity = "both"; // both | on | off
+  int median_filter = 0;         // 0 = off, 3 or 5 (reference: 3)
+
+  // Reads the keys above from `r` and calls r.Finish(); throws Error naming
+  // file and key on a wrong type or value.
+  void Read(YamlReader& r);
+  bool Check(std::string* why) const;
+};
+
+class TimeSurface : public Representation {
+ public:
+  // CHECK-fails on invalid options (validate with Check() first, or use
+  // Create / CreateRepresentation, which throw).
+  TimeSurface(const StereoRig& rig, CameraSide side, const TimeSurfaceOptions& options = {});
+  // Factory for the registry ("ts").
+  static std::unique_ptr<Representation> Create(YamlReader* options, const StereoRig& rig, CameraSide side);
+
+  std::string name() const override { return "ts"; }
+  void AddEvents(const EventView& events) override;
+  std::shared_ptr<const TrackingImage> Build(int64_t t_ns) override;
+  std::vector<float> BuildPositive(int64_t t_ns) override;
+  uint64_t events_added() const override { return events_added_; }
+  int width() const override { return rect_.width(); }
+  int height() const override { return rect_.height(); }
+
+  const TimeSurfaceOptions& options() const { return options_; }
+  // Events used (inside the rectified image and accepted by polarity).
+  uint64_t events_used() const { return events_used_; }
+  // Latest event time at rectified pixel (x, y), or kNever.
+  int64_t last_t_ns(int x, int y) const { return t_last_[static_cast<size_t>(y) * rect_.width() + x]; }
+  static constexpr int64_t kNever = INT64_MIN;
+  // Forgets every event (pixel state back to kNever, counters to 0).
+  void Reset();
+
+ private:
+  void Positive(int64_t t_ns, float* out) const;
+
+  TimeSurfaceOptions options_;
+  PolarityMode polarity_ = PolarityMode::kBoth;
+  EventRectifier rect_;
+  std::vector<int64_t> t_last_;
+  GaussianBlurNegative blur_;
+  std::vector<float> positive_;  // scratch
+  uint64_t events_added_ = 0, events_used_ = 0;
+};
+
+}  // namespace evtrack
