@@ -1,0 +1,86 @@
+#pragma once
+// 3D-2D alignment of a semi-dense map onto a negative tracking image.
+//
+// Residual per map point (1 residual, intensity units 0..255):
+//   p_cur = T_cur_ref(x) * p_ref_i            (metres, current rectified left camera)
+//   (u, v) = pi(p_cur) = (fx X/Z + cx, fy Y/Z + cy)   (x = column, y = row)
+//   r_i = min(Ibar(u, v), 255)                (bicubic, TrackingImage::Sample)
+// A point behind the camera (Z < kMinDepth) or projecting outside the image or
+// its valid mask gives r_i = kBlankResidual = 255 (the value of a blank area)
+// and a zero Jacobian. In-image values are clamped to <= 255 (Catmull-Rom can
+// overshoot next to steps), so leaving the image never lowers the cost. The
+// same cost serves TS and EM tracking images.
+//
+// Residual blocks: points_per_block = 1 gives one ceres::SizedCostFunction<1, A>
+// per point and Ceres applies `loss`. points_per_block = n > 1 groups n points
+// per block; the block applies `loss` to each point itself exactly as Ceres'
+// Corrector does (same residuals, Jacobians), and attaches a pass-through loss
+// so that the cost Ceres sees is exactly sum_i 0.5 rho(r_i^2). Both give the
+// same iterations, cost and solution (up to summation order).
+//
+// Ownership and lifetime: `image`, `cam`, `points_ref`, `param`, `loss` and `x`
+// must outlive the problem. The problem takes ownership of the cost functions
+// and must NOT take ownership of losses or manifolds: create it with
+// AlignmentProblemOptions() (or set loss_function_ownership and
+// manifold_ownership to DO_NOT_TAKE_OWNERSHIP yourself).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ceres/loss_function.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
+#include "core/camera.h"
+#include "core/geometry.h"
+#include "costs/pose_parameterization.h"
+#include "representations/tracking_image.h"
+
+namespace evtrack {
+
+inline constexpr double kBlankResidual = 255.0;
+inline constexpr double kMinDepth = 1e-3;  // metres
+
+struct AlignmentCostOptions {
+  // 1 = one residual block per point (Ceres applies the loss); > 1: blocks of
+  // that many points apply the loss per point themselves. Default from
+  // bench_costs (see tests/bench/costs_bench.cc).
+  int points_per_block = 50;
+  bool autodiff = false;  // the autodiff twin (tests, benchmarks)
+  bool Check(std::string* why) const;
+};
+
+// Problem options for AddAlignmentResiduals: takes ownership of cost
+// functions only; fast removal off.
+ceres::Problem::Options AlignmentProblemOptions();
+
+// Solver options that suit one tracking frame: DENSE_NORMAL_CHOLESKY (explicit),
+// Levenberg-Marquardt, num_threads = 1, silent, at most `max_iterations`.
+ceres::Solver::Options AlignmentSolverOptions(int max_iterations);
+
+// Adds the residuals of all points on parameter block `x` (ambient layout of
+// `param`; the block is added with param.manifold() if it is new). `loss` may be
+// null (plain least squares). Returns the number of residual blocks added.
+// CHECK-fails on invalid options (programmer error; validate with Check()).
+int AddAlignmentResiduals(const TrackingImage& image, const PinholeCamera& cam,
+                          const std::vector<Eigen::Vector3d>& points_ref,
+                          const PoseParameterization& param, const ceres::LossFunction* loss,
+                          const AlignmentCostOptions& options, double* x, ceres::Problem* problem);
+
+// Unweighted residuals (N) and the N x 6 Jacobian in the CANONICAL tangent at
+// T_cur_ref (left perturbation, xi = [rho; phi]; no loss), for the degeneracy
+// analyser and diagnostics. valid[i] = 0 for points outside the image/mask or
+// behind the camera (their rows are zero, residual 255). Any output may be null.
+void EvaluateAlignment(const TrackingImage& image, const PinholeCamera& cam,
+                       const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref,
+                       Eigen::VectorXd* residuals, Eigen::Matrix<double, Eigen::Dynamic, 6>* J_canonical,
+                       std::vector<uint8_t>* valid);
+
+// Robust cost sum_i 0.5 rho(r_i^2) at T_cur_ref (0.5 r^2 if loss is null),
+// as ceres reports it for the problem built by AddAlignmentResiduals.
+double AlignmentCost(const TrackingImage& image, const PinholeCamera& cam,
+                     const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref,
+                     const ceres::LossFunction* loss);
+
+}  // namespace evtrack
