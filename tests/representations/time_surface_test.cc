@@ -1,0 +1,183 @@
+#include "representations/time_surface.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/time.h"
+#include "tests/representations/test_util.h"
+
+namespace evtrack {
+namespace {
+
+using test::SmallRig;
+using test::Stream;
+
+TimeSurfaceOptions NoFilter(double decay_s = 0.03) {
+  TimeSurfaceOptions o;
+  o.decay_s = decay_s;
+  o.blur_kernel = 1;
+  return o;
+}
+
+TEST(TimeSurface, SingleEventGivesExactDecayAtItsPixelAndZeroElsewhere) {
+  const StereoRig rig = SmallRig();
+  TimeSurface ts(rig, CameraSide::kLeft, NoFilter());
+  const int64_t t0 = 5 * kNsPerSec + 123;
+  const EventStream s = Stream({{7, 11, t0, 1}});
+  ts.AddEvents(s.All());
+  for (const int64_t dt : {int64_t{0}, 10 * kNsPerMs, 30 * kNsPerMs, 75 * kNsPerMs}) {
+    const std::vector<float> I = ts.BuildPositive(t0 + dt);
+    ASSERT_EQ(I.size(), 40u * 30u);
+    const double expected = 255.0 * std::exp(-(dt * 1e-9) / 0.03);
+    for (int y = 0; y < 30; ++y)
+      for (int x = 0; x < 40; ++x) {
+        const float v = I[y * 40 + x];
+        if (x == 7 && y == 11)
+          EXPECT_NEAR(v, expected, 1e-4 * 255) << "dt " << dt;
+        else
+          ASSERT_EQ(v, 0.f) << x << "," << y;
+      }
+  }
+  // At dt = 0 the value is full scale exactly.
+  EXPECT_EQ(ts.BuildPositive(t0)[11 * 40 + 7], 255.f);
+  EXPECT_EQ(ts.events_added(), 1u);
+  EXPECT_EQ(ts.last_t_ns(7, 11), t0);
+}
+
+TEST(TimeSurface, DecayOptionIsHonoured) {
+  const StereoRig rig = SmallRig();
+  for (const double decay : {0.005, 0.03, 0.1}) {
+    TimeSurface ts(rig, CameraSide::kLeft, NoFilter(decay));
+    const EventStream s = Stream({{3, 4, 1000, 0}});
+    ts.AddEvents(s.All());
+    const int64_t t = 1000 + SecToNs(decay);  // one decay later: 255 / e
+    EXPECT_NEAR(ts.BuildPositive(t)[4 * 40 + 3], 255.0 / std::exp(1.0), 1e-3) << decay;
+  }
+}
+
+TEST(TimeSurface, LaterEventsOverwriteAndValuesStayInRange) {
+  const StereoRig rig = SmallRig();
+  TimeSurface ts(rig, CameraSide::kLeft, NoFilter());
+  const EventStream a = Stream({{5, 5, 0, 1}, {6, 5, 1 * kNsPerMs, 0}});
+  const EventStream b = Stream({{5, 5, 20 * kNsPerMs, 0}});
+  ts.AddEvents(a.All());
+  ts.AddEvents(b.All());
+  const int64_t t = 40 * kNsPerMs;
+  const std::vector<float> I = ts.BuildPositive(t);
+  EXPECT_NEAR(I[5 * 40 + 5], 255.0 * std::exp(-0.020 / 0.03), 1e-3);  // the later event at (5,5)
+  EXPECT_NEAR(I[5 * 40 + 6], 255.0 * std::exp(-0.039 / 0.03), 1e-3);
+  for (float v : I) {
+    EXPECT_GE(v, 0.f);
+    EXPECT_LE(v, 255.f);
+  }
+  // An event after the query time cannot be rolled back: clamped to 255.
+  const EventStream c = Stream({{1, 1, 50 * kNsPerMs, 1}});
+  ts.AddEvents(c.All());
+  EXPECT_EQ(ts.BuildPositive(t)[1 * 40 + 1], 255.f);
+}
+
+TEST(TimeSurface, VeryOldEventsAreExactlyZero) {
+  const StereoRig rig = SmallRig();
+  TimeSurface ts(rig, CameraSide::kLeft, NoFilter());
+  const EventStream s = Stream({{2, 2, 0, 1}});
+  ts.AddEvents(s.All());
+  EXPECT_GT(ts.BuildPositive(SecToNs(0.5))[2 * 40 + 2], 0.f);   // ~16.7 decays: tiny but > 0
+  EXPECT_EQ(ts.BuildPositive(SecToNs(1.0))[2 * 40 + 2], 0.f);   // > 24 decays: cut off
+}
+
+TEST(TimeSurface, PolarityOptionSelectsEvents) {
+  const StereoRig rig = SmallRig();
+  TimeSurfaceOptions o = NoFilter();
+  o.polarity = "on";
+  TimeSurface on(rig, CameraSide::kLeft, o);
+  o.polarity = "off";
+  TimeSurface off(rig, CameraSide::kLeft, o);
+  const EventStream s = Stream({{1, 1, 0, 1}, {2, 1, 0, 0}});
+  on.AddEvents(s.All());
+  off.AddEvents(s.All());
+  EXPECT_EQ(on.BuildPositive(0)[41], 255.f);
+  EXPECT_EQ(on.BuildPositive(0)[42], 0.f);
+  EXPECT_EQ(off.BuildPositive(0)[41], 0.f);
+  EXPECT_EQ(off.BuildPositive(0)[42], 255.f);
+  EXPECT_EQ(on.events_used(), 1u);
+  EXPECT_EQ(on.events_added(), 2u);
+}
+
+TEST(TimeSurface, OutOfSensorEventsAreIgnored) {
+  const StereoRig rig = SmallRig();
+  TimeSurface ts(rig, CameraSide::kLeft, NoFilter());
+  const EventStream s = Stream({{40, 0, 0, 1}, {0, 30, 0, 1}, {65535, 65535, 0, 1}});
+  ts.AddEvents(s.All());
+  for (float v : ts.BuildPositive(0)) ASSERT_EQ(v, 0.f);
+  EXPECT_EQ(ts.events_added(), 3u);
+  EXPECT_EQ(ts.events_used(), 0u);
+}
+
+TEST(TimeSurface, TrackingImageIsBlurredNegative) {
+  const StereoRig rig = SmallRig();
+  TimeSurfaceOptions o;  // 5x5 binomial blur
+  TimeSurface ts(rig, CameraSide::kLeft, o);
+  const EventStream s = Stream({{20, 15, 0, 1}});
+  ts.AddEvents(s.All());
+  const auto img = ts.Build(0);
+  ASSERT_EQ(img->width(), 40);
+  ASSERT_EQ(img->height(), 30);
+  EXPECT_EQ(img->t_ns(), 0);
+  // Impulse of 255 through [1 4 6 4 1]/16 (x) the same: centre 255 * 36/256.
+  EXPECT_NEAR(img->at(20, 15), 255.0 - 255.0 * 36.0 / 256.0, 1e-3);
+  EXPECT_NEAR(img->at(22, 15), 255.0 - 255.0 * 6.0 / 256.0, 1e-3);
+  EXPECT_NEAR(img->at(22, 17), 255.0 - 255.0 * 1.0 / 256.0, 1e-3);
+  EXPECT_EQ(img->at(23, 15), 255.f);
+  EXPECT_EQ(img->at(0, 0), 255.f);
+}
+
+TEST(TimeSurface, MedianFilterRemovesIsolatedEvent) {
+  const StereoRig rig = SmallRig();
+  TimeSurfaceOptions o = NoFilter();
+  o.median_filter = 3;
+  TimeSurface ts(rig, CameraSide::kLeft, o);
+  // An isolated event vanishes; a 3x3 block survives at its centre.
+  EventStream s;
+  s.Append(Event{5, 5, 0, 1});
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) s.Append(Event{static_cast<uint16_t>(20 + dx), static_cast<uint16_t>(15 + dy), 0, 1});
+  ts.AddEvents(s.All());
+  const auto img = ts.Build(0);
+  EXPECT_EQ(img->at(5, 5), 255.f);
+  EXPECT_EQ(img->at(20, 15), 0.f);
+  EXPECT_EQ(ts.BuildPositive(0)[5 * 40 + 5], 255.f);  // the positive is before the median
+}
+
+TEST(TimeSurface, ResetForgetsEvents) {
+  const StereoRig rig = SmallRig();
+  TimeSurface ts(rig, CameraSide::kLeft, NoFilter());
+  const EventStream s = Stream({{2, 2, 0, 1}});
+  ts.AddEvents(s.All());
+  ts.Reset();
+  EXPECT_EQ(ts.events_added(), 0u);
+  for (float v : ts.BuildPositive(0)) ASSERT_EQ(v, 0.f);
+}
+
+TEST(TimeSurfaceOptions, CheckRejectsBadValues) {
+  std::string why;
+  TimeSurfaceOptions o;
+  EXPECT_TRUE(o.Check(&why));
+  o.decay_s = 0;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("decay_s"), std::string::npos) << why;
+  o = TimeSurfaceOptions();
+  o.blur_kernel = 4;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("blur_kernel"), std::string::npos) << why;
+  o = TimeSurfaceOptions();
+  o.polarity = "up";
+  EXPECT_FALSE(o.Check(&why));
+  o = TimeSurfaceOptions();
+  o.median_filter = 4;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("median_filter"), std::string::npos) << why;
+}
+
+}  // namespace
+}  // namespace evtrack
