@@ -1,2 +1,9 @@
 evtrack_module(NAME representations DEPS evtrack::core Ceres::ceres PRIVATE_DEPS ${OpenCV_LIBS})
 target_include_directories(evtrack_representations PRIVATE ${OpenCV_INCLUDE_DIRS})
+# The per-pixel loops (exp, blur, negative) are written to vectorise; GCC's
+# -O2 "very cheap" vectoriser cost model refuses loops that need an epilogue,
+# so these files use the dynamic model; -fno-trapping-math lets it turn the
+# clamps/selects into vector blends (we never enable FP traps). No
+# -ffast-math: the arithmetic stays IEEE, results identical across runs.
+set_source_files_properties(image_ops.cc time_surface.cc event_map.cc
+                            PROPERTIES COMPILE_OPTIONS "-fvect-cost-model=dynamic;-fno-trapping-math")

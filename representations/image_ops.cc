@@ -51,6 +51,75 @@ GaussianBlurNegative::GaussianBlurNegative(int width, int height, int kernel_siz
 void GaussianBlurNegative::Blur(const float* in, float* out) { Run(in, out, false); }
 void GaussianBlurNegative::BlurNegative(const float* in, float* out) { Run(in, out, true); }
 
+namespace {
+
+// Horizontal pass of one row. R == 2 (the default 5x5): taps written out,
+// one store per pixel; otherwise generic radius r_dyn, accumulated tap by tap.
+template <int R>
+void HorizontalRow(const float* __restrict src, float* __restrict dst, int w, const float* k, int r_dyn) {
+  const int r = R > 0 ? R : r_dyn;
+  const int ks = 2 * r + 1;
+  const int x_lo = std::min(r, w), x_hi = std::max(x_lo, w - r);
+  for (int x = 0; x < x_lo; ++x) {
+    float s = 0.f;
+    for (int j = 0; j < ks; ++j) s += k[j] * src[Reflect101(x + j - r, w)];
+    dst[x] = s;
+  }
+  if (R == 2) {
+    const float k0 = k[0], k1 = k[1], k2 = k[2], k3 = k[3], k4 = k[4];
+    for (int x = x_lo; x < x_hi; ++x)
+      dst[x] = k0 * src[x - 2] + k1 * src[x - 1] + k2 * src[x] + k3 * src[x + 1] + k4 * src[x + 2];
+  } else {
+    for (int x = x_lo; x < x_hi; ++x) dst[x] = 0.f;
+    for (int j = 0; j < ks; ++j) {
+      const float kj = k[j];
+      const float* s = src + (j - r);
+      for (int x = x_lo; x < x_hi; ++x) dst[x] += kj * s[x];
+    }
+  }
+  for (int x = x_hi; x < w; ++x) {
+    float s = 0.f;
+    for (int j = 0; j < ks; ++j) s += k[j] * src[Reflect101(x + j - r, w)];
+    dst[x] = s;
+  }
+}
+
+// Vertical pass of one output row from the rows of tmp it needs.
+template <int R>
+void VerticalRow(const float* tmp, float* __restrict dst, int w, int h, int y, const float* k, int r_dyn,
+                 bool negative) {
+  const int r = R > 0 ? R : r_dyn;
+  const float bias = negative ? 255.f : 0.f, sign = negative ? -1.f : 1.f;
+  if (R == 2) {
+    const float* __restrict a = tmp + static_cast<size_t>(Reflect101(y - 2, h)) * w;
+    const float* __restrict b = tmp + static_cast<size_t>(Reflect101(y - 1, h)) * w;
+    const float* __restrict c = tmp + static_cast<size_t>(y) * w;
+    const float* __restrict d = tmp + static_cast<size_t>(Reflect101(y + 1, h)) * w;
+    const float* __restrict e = tmp + static_cast<size_t>(Reflect101(y + 2, h)) * w;
+    const float k0 = k[0], k1 = k[1], k2 = k[2], k3 = k[3], k4 = k[4];
+    for (int x = 0; x < w; ++x) dst[x] = bias + sign * (k0 * a[x] + k1 * b[x] + k2 * c[x] + k3 * d[x] + k4 * e[x]);
+    return;
+  }
+  const int ks = 2 * r + 1;
+  const float* row0 = tmp + static_cast<size_t>(Reflect101(y - r, h)) * w;
+  for (int x = 0; x < w; ++x) dst[x] = k[0] * row0[x];
+  for (int j = 1; j < ks; ++j) {
+    const float kj = k[j];
+    const float* row = tmp + static_cast<size_t>(Reflect101(y + j - r, h)) * w;
+    for (int x = 0; x < w; ++x) dst[x] += kj * row[x];
+  }
+  for (int x = 0; x < w; ++x) dst[x] = bias + sign * dst[x];
+}
+
+template <int R>
+void SeparableBlur(const float* in, float* out, float* tmp, int w, int h, const float* k, int r, bool negative) {
+  for (int y = 0; y < h; ++y)
+    HorizontalRow<R>(in + static_cast<size_t>(y) * w, tmp + static_cast<size_t>(y) * w, w, k, r);
+  for (int y = 0; y < h; ++y) VerticalRow<R>(tmp, out + static_cast<size_t>(y) * w, w, h, y, k, r, negative);
+}
+
+}  // namespace
+
 void GaussianBlurNegative::Run(const float* in, float* out, bool negative) {
   CHECK(in != out) << "GaussianBlurNegative: in and out must differ";
   const int w = width_, h = height_, r = radius_;
@@ -63,43 +132,10 @@ void GaussianBlurNegative::Run(const float* in, float* out, bool negative) {
     return;
   }
   const float* k = kernel_.data();
-  const int ks = 2 * r + 1;
-  // Horizontal pass into tmp_.
-  for (int y = 0; y < h; ++y) {
-    const float* src = in + static_cast<size_t>(y) * w;
-    float* dst = tmp_.data() + static_cast<size_t>(y) * w;
-    const int x_lo = std::min(r, w), x_hi = std::max(x_lo, w - r);
-    for (int x = 0; x < x_lo; ++x) {
-      float s = 0.f;
-      for (int j = 0; j < ks; ++j) s += k[j] * src[Reflect101(x + j - r, w)];
-      dst[x] = s;
-    }
-    for (int x = x_lo; x < x_hi; ++x) dst[x] = 0.f;
-    for (int j = 0; j < ks; ++j) {
-      const float kj = k[j];
-      const float* s = src + (j - r);
-      for (int x = x_lo; x < x_hi; ++x) dst[x] += kj * s[x];
-    }
-    for (int x = x_hi; x < w; ++x) {
-      float s = 0.f;
-      for (int j = 0; j < ks; ++j) s += k[j] * src[Reflect101(x + j - r, w)];
-      dst[x] = s;
-    }
-  }
-  // Vertical pass into out (and the negative on the fly).
-  for (int y = 0; y < h; ++y) {
-    float* dst = out + static_cast<size_t>(y) * w;
-    const float* row0 = tmp_.data() + static_cast<size_t>(Reflect101(y - r, h)) * w;
-    const float k0 = k[0];
-    for (int x = 0; x < w; ++x) dst[x] = k0 * row0[x];
-    for (int j = 1; j < ks; ++j) {
-      const float kj = k[j];
-      const float* row = tmp_.data() + static_cast<size_t>(Reflect101(y + j - r, h)) * w;
-      for (int x = 0; x < w; ++x) dst[x] += kj * row[x];
-    }
-    if (negative)
-      for (int x = 0; x < w; ++x) dst[x] = 255.f - dst[x];
-  }
+  if (r == 2)
+    SeparableBlur<2>(in, out, tmp_.data(), w, h, k, r, negative);
+  else
+    SeparableBlur<0>(in, out, tmp_.data(), w, h, k, r, negative);
 }
 
 void GaussianBlur(const float* in, int width, int height, int kernel_size, double sigma, float* out) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 
 #include <glog/logging.h>
 
@@ -10,6 +12,28 @@ namespace {
 
 // Decays after which a pixel is exactly 0 (255 * exp(-24) ~ 1e-8).
 constexpr double kCutoffDecays = 24.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// exp(-a) for a in [0, 24], relative error < 2e-7, written so that GCC
+// vectorises it (no libm call): exp(-a) = 2^z, z = -a log2(e) = i + f with
+// i = round(z), |f| <= 1/2, 2^f by its degree-6 Taylor series in f ln 2
+// (remainder < 1.3e-7), 2^i by building the float's exponent bits.
+inline float ExpNeg(float a) {
+  const float z = a * -1.4426950408889634f;          // <= 0
+  const int i = -static_cast<int>(0.5f - z);          // round(z) for z <= 0
+  const float f = (z - static_cast<float>(i)) * 0.6931471805599453f;  // in [-ln2/2, ln2/2]
+  float p = 1.f / 720.f;
+  p = p * f + 1.f / 120.f;
+  p = p * f + 1.f / 24.f;
+  p = p * f + 1.f / 6.f;
+  p = p * f + 0.5f;
+  p = p * f + 1.f;
+  p = p * f + 1.f;
+  const int32_t bits = (i + 127) << 23;  // 2^i, i in [-35, 0]
+  float scale;
+  std::memcpy(&scale, &bits, sizeof(scale));
+  return p * scale;
+}
 
 // First invalid key of `o` and why (key empty if valid).
 void Validate(const TimeSurfaceOptions& o, std::string* key, std::string* why) {
@@ -58,8 +82,8 @@ TimeSurface::TimeSurface(const StereoRig& rig, CameraSide side, const TimeSurfac
   std::string why;
   CHECK(options_.Check(&why)) << why;
   CHECK(ParsePolarityMode(options_.polarity, &polarity_));
-  t_last_.assign(static_cast<size_t>(rect_.width()) * rect_.height(), kNever);
-  positive_.resize(t_last_.size());
+  t_last_rel_.assign(static_cast<size_t>(rect_.width()) * rect_.height(), -kInf);
+  positive_.resize(t_last_rel_.size());
 }
 
 std::unique_ptr<Representation> TimeSurface::Create(YamlReader* options, const StereoRig& rig, CameraSide side) {
@@ -69,46 +93,58 @@ std::unique_ptr<Representation> TimeSurface::Create(YamlReader* options, const S
 }
 
 void TimeSurface::Reset() {
-  std::fill(t_last_.begin(), t_last_.end(), kNever);
+  std::fill(t_last_rel_.begin(), t_last_rel_.end(), -kInf);
   events_added_ = events_used_ = 0;
+  has_origin_ = false;
+}
+
+int64_t TimeSurface::last_t_ns(int x, int y) const {
+  const double rel = t_last_rel_[static_cast<size_t>(y) * rect_.width() + x];
+  return std::isfinite(rel) ? t_origin_ns_ + static_cast<int64_t>(rel) : kNever;
 }
 
 void TimeSurface::AddEvents(const EventView& events) {
   events_added_ += events.size;
-  int64_t* t_last = t_last_.data();
+  if (events.size == 0) return;
+  if (!has_origin_) {
+    t_origin_ns_ = events.t_ns[0];
+    has_origin_ = true;
+  }
+  double* t_last = t_last_rel_.data();
+  const int64_t origin = t_origin_ns_;
   uint64_t used = 0;
   for (size_t i = 0; i < events.size; ++i) {
     if (!PolarityAccepted(polarity_, events.polarity[i])) continue;
     const int32_t idx = rect_.Index(events.x[i], events.y[i]);
     if (idx < 0) continue;
-    t_last[idx] = events.t_ns[i];  // time-sorted input: the latest wins
+    t_last[idx] = static_cast<double>(events.t_ns[i] - origin);  // time-sorted input: the latest wins
     ++used;
   }
   events_used_ += used;
 }
 
 void TimeSurface::Positive(int64_t t_ns, float* out) const {
-  const size_t n = t_last_.size();
-  const int64_t* t_last = t_last_.data();
+  const size_t n = t_last_rel_.size();
+  const double* __restrict t_last = t_last_rel_.data();
+  float* __restrict o = out;
   const double decay_ns = options_.decay_s * 1e9;
-  const int64_t cutoff_ns = static_cast<int64_t>(kCutoffDecays * decay_ns);
-  // Pixels with t_last <= t_min are 0 (this also catches kNever without
-  // overflowing t_ns - t_last).
-  const int64_t t_min = t_ns - cutoff_ns;
-  const float neg_inv_decay = static_cast<float>(-1.0 / decay_ns);
+  const double t_rel = static_cast<double>(t_ns - t_origin_ns_);
+  // Pixels with t_last <= t_min are exactly 0 (also catches -inf = never).
+  const double t_min = t_rel - kCutoffDecays * decay_ns;
+  const double inv_decay = 1.0 / decay_ns;
+  const float cutoff = static_cast<float>(kCutoffDecays);
   for (size_t i = 0; i < n; ++i) {
-    const int64_t tl = t_last[i];
-    float v = 0.f;
-    if (tl > t_min) {
-      const int64_t dt = std::max<int64_t>(t_ns - tl, 0);
-      v = 255.f * std::exp(static_cast<float>(dt) * neg_inv_decay);
-    }
-    out[i] = v;
+    const double tl = t_last[i];
+    // Decays elapsed, clamped to [0, cutoff] (an event after t_ns shows as 255).
+    float a = static_cast<float>((t_rel - tl) * inv_decay);
+    a = a < 0.f ? 0.f : (a > cutoff ? cutoff : a);
+    const float v = 255.f * ExpNeg(a);
+    o[i] = tl > t_min ? v : 0.f;
   }
 }
 
 std::vector<float> TimeSurface::BuildPositive(int64_t t_ns) {
-  std::vector<float> out(t_last_.size());
+  std::vector<float> out(t_last_rel_.size());
   Positive(t_ns, out.data());
   return out;
 }

@@ -56,7 +56,7 @@ class TimeSurface : public Representation {
   // Events used (inside the rectified image and accepted by polarity).
   uint64_t events_used() const { return events_used_; }
   // Latest event time at rectified pixel (x, y), or kNever.
-  int64_t last_t_ns(int x, int y) const { return t_last_[static_cast<size_t>(y) * rect_.width() + x]; }
+  int64_t last_t_ns(int x, int y) const;
   static constexpr int64_t kNever = INT64_MIN;
   // Forgets every event (pixel state back to kNever, counters to 0).
   void Reset();
@@ -67,7 +67,13 @@ class TimeSurface : public Representation {
   TimeSurfaceOptions options_;
   PolarityMode polarity_ = PolarityMode::kBoth;
   EventRectifier rect_;
-  std::vector<int64_t> t_last_;
+  // Per-pixel latest event time, stored as (t - t_origin_ns_) in double ns:
+  // exact for |t - t_origin| < 2^53 ns (104 days), and unlike int64 it
+  // converts to float in SIMD on any x86-64, so Build vectorises.
+  // -infinity = no event yet.
+  std::vector<double> t_last_rel_;
+  int64_t t_origin_ns_ = 0;
+  bool has_origin_ = false;
   GaussianBlurNegative blur_;
   std::vector<float> positive_;  // scratch
   uint64_t events_added_ = 0, events_used_ = 0;
