@@ -1,0 +1,320 @@
+// The sweep machinery end to end with a fake tracker (a script honouring the
+// `evtrack track` CLI contract): matrix expansion, parallel runs, atomic
+// results, resume, failures, tables, job lists.
+#include <cstdlib>
+#include <filesystem>
+#include <regex>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "solvers/study/sweep_runner.h"
+#include "solvers/study/tables.h"
+#include "study_test_util.h"
+
+namespace evtrack {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace study_test;
+using ::testing::HasSubstr;
+
+struct Fixture {
+  std::string dir, gt_path, fake, calls;
+};
+
+Fixture MakeFixture(const std::string& name) {
+  Fixture f;
+  f.dir = FreshDir(name);
+  f.gt_path = f.dir + "/gt.txt";
+  EXPECT_TRUE(WriteTum(f.gt_path, GroundTruth()).ok());
+  f.fake = WriteFakeTracker(f.dir);
+  f.calls = f.dir + "/calls.txt";
+  setenv("FAKE_TRACK_CALLS", f.calls.c_str(), 1);
+  WriteText(f.dir + "/a.yaml", "noise: 0.01\n");
+  WriteText(f.dir + "/b.yaml", "noise: 0.02\n");
+  WriteText(f.dir + "/c.yaml", "noise: 0.04\n");
+  WriteText(f.dir + "/lossy.yaml", "noise: 0.01\nlost_every: 5\n");
+  WriteText(f.dir + "/boom.yaml", "exit_code: 3\n");
+  WriteText(f.dir + "/tsem.yaml", "policy:\n  name: tsem\n  lambda_threshold: 31\n");
+  return f;
+}
+
+SweepConfig TinyConfig(const Fixture& f, const std::string& variants_yaml, const std::string& extra = "") {
+  const std::string text = "name: tiny\ntrials: 2\nseed: 1\nsequences:\n  - {name: seqA, input: " + f.gt_path +
+                           ", groundtruth: " + f.gt_path + "}\nvariants:\n" + variants_yaml + extra;
+  WriteText(f.dir + "/sweep.yaml", text);
+  return SweepConfig::FromFile(f.dir + "/sweep.yaml");
+}
+
+SweepRunOptions Options(const Fixture& f, int jobs = 2) {
+  SweepRunOptions o;
+  o.out_dir = f.dir + "/out";
+  o.jobs = jobs;
+  o.tracker_command = {"/bin/sh", f.fake};
+  o.progress = false;
+  return o;
+}
+
+const char* kFourVariants =
+    "  - {name: A, config: a.yaml}\n"
+    "  - {name: B, config: b.yaml}\n"
+    "  - {name: C, config: c.yaml}\n"
+    "  - {name: Lossy, config: lossy.yaml}\n";
+
+TEST(StudySweep, ExpandsTheMatrixWithOverridesAndLambdaAxis) {
+  const Fixture f = MakeFixture("expand");
+  const SweepConfig c = TinyConfig(f,
+                                   "  - {name: A, config: a.yaml, overrides: {noise: 0.5, tracker.max_iterations: 7}}\n"
+                                   "  - {name: T, config: tsem.yaml}\n",
+                                   "lambda_th: [10, 31.5]\nlambda_variants: [T]\n");
+  const std::vector<SweepJob> jobs = ExpandJobs(c);
+  ASSERT_EQ(jobs.size(), 2u * (1 + 2));  // trials x (A + T@10 + T@31.5)
+  EXPECT_EQ(jobs[0].column, "A");
+  EXPECT_EQ(jobs[0].seed, 1);
+  EXPECT_EQ(jobs[1].seed, 2);
+  EXPECT_THAT(jobs[0].effective_config, HasSubstr("noise: 0.5"));
+  EXPECT_THAT(jobs[0].effective_config, HasSubstr("max_iterations: 7"));
+  EXPECT_EQ(jobs[2].column, "T@lambda=10");
+  EXPECT_THAT(jobs[2].effective_config, HasSubstr("lambda_threshold: 10"));
+  EXPECT_THAT(jobs[2].effective_config, HasSubstr("name: tsem"));
+  EXPECT_EQ(jobs[4].column, "T@lambda=31.5");
+  EXPECT_EQ(jobs[4].rel_dir, "runs/seqA/T@lambda=31.5/trial_0");
+  EXPECT_NE(jobs[0].key, jobs[1].key);
+  EXPECT_NE(jobs[2].key, jobs[4].key);
+  // Same config, same keys (resume depends on it).
+  EXPECT_EQ(ExpandJobs(c)[3].key, jobs[3].key);
+}
+
+TEST(StudySweep, BadSweepFilesNameFileAndKey) {
+  const Fixture f = MakeFixture("badcfg");
+  try {
+    TinyConfig(f, "  - {name: A, config: missing.yaml}\n");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("sweep.yaml"));
+    EXPECT_THAT(e.what(), HasSubstr("variants[0].config"));
+  }
+  try {
+    TinyConfig(f, "  - {name: A, config: a.yaml, colour: red}\n");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("variants[0].colour"));
+  }
+  try {
+    TinyConfig(f, "  - {name: A, config: a.yaml}\n", "failed_lost_fraction: 2\n");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("failed_lost_fraction"));
+  }
+  // An override through a scalar cannot be applied.
+  const SweepConfig c = TinyConfig(f, "  - {name: A, config: a.yaml, overrides: {noise.x: 1}}\n");
+  try {
+    ExpandJobs(c);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'noise.x'"));
+  }
+}
+
+TEST(StudySweep, TinySweepRunsEndToEndWithTablesAndBoldMarks) {
+  const Fixture f = MakeFixture("tiny");
+  const SweepConfig c = TinyConfig(f, kFourVariants);
+  const SweepRunOptions o = Options(f);
+  SweepSummary s;
+  ASSERT_TRUE(RunSweep(c, o, &s).ok());
+  EXPECT_EQ(s.total, 8u);
+  EXPECT_EQ(s.ran, 8u);
+  EXPECT_EQ(s.errors, 0u);
+  EXPECT_EQ(CountLines(f.calls), 8);
+
+  std::vector<RunResult> results;
+  size_t missing = 1;
+  ASSERT_TRUE(CollectResults(c, o.out_dir, &results, &missing).ok());
+  EXPECT_EQ(missing, 0u);
+  ASSERT_EQ(results.size(), 8u);
+  // Variant A, seed 1 and 2: +-1 cm and +-2 cm of jitter.
+  EXPECT_NEAR(100 * results[0].errors.ate_rmse_m, 1.0, 0.02);
+  EXPECT_NEAR(100 * results[1].errors.ate_rmse_m, 2.0, 0.04);
+  EXPECT_FALSE(results[0].failed);
+  EXPECT_EQ(results[0].stats.frames, 201);
+  EXPECT_EQ(results[0].stats.em_frames, 50);
+  EXPECT_NEAR(results[0].stats.ts_build_ms.Mean(), 4.0, 1e-12);
+  EXPECT_NEAR(results[0].realtime_factor, 2.5, 1e-12);
+  // Lossy loses 40 of 201 frames (19.9% > 10%): failed, shown, not averaged.
+  EXPECT_TRUE(results[6].failed);
+  EXPECT_THAT(results[6].failure, HasSubstr("lost 40 of 201 frames"));
+  EXPECT_TRUE(fs::exists(o.out_dir + "/runs/seqA/A/trial_0/config.yaml"));
+  EXPECT_TRUE(fs::exists(o.out_dir + "/runs/seqA/A/trial_0/trajectory_aligned.txt"));
+
+  const SweepTables t = BuildTables(c, results);
+  ASSERT_TRUE(WriteTables(t, o.out_dir).ok());
+  const std::string md = ReadAll(o.out_dir + "/table_ate.md");
+  EXPECT_THAT(md, HasSubstr("| Sequence | A | B | C | Lossy |"));
+  // A: mean(1, 2) = 1.5, B: 3.0, C: 6.0; the two lowest bold.
+  EXPECT_THAT(md, HasSubstr("| seqA | **1.5** | **3.0** | 6.0 | failed (2 failed) |"));
+  const std::string csv = ReadAll(o.out_dir + "/table_ate.csv");
+  EXPECT_EQ(CountLines(o.out_dir + "/table_ate.csv"), 1 + 4);
+  EXPECT_THAT(csv, HasSubstr("seqA,Lossy,2,2,2,,,,40.00"));
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(csv, m, std::regex("seqA,C,2,2,0,([0-9.]+),([0-9.]+),([0-9.]+)")));
+  EXPECT_NEAR(std::stod(m[1]), 6.0, 0.1);
+  EXPECT_NEAR(std::stod(m[2]), std::sqrt(8.0), 0.1);  // sample std of {4, 8}
+  EXPECT_NEAR(std::stod(m[3]), 6.0, 0.1);
+  const std::string time = ReadAll(o.out_dir + "/table_time.md");
+  EXPECT_THAT(time, HasSubstr("| tracker | 2.00 +- 0.00 |"));
+  EXPECT_THAT(time, HasSubstr("| TS creation | 4.00 +- 0.00 |"));
+  EXPECT_THAT(time, HasSubstr("| EM creation | 0.25 +- 0.00 |"));
+  EXPECT_FALSE(fs::exists(o.out_dir + "/table_lambda.md"));
+}
+
+TEST(StudySweep, ResumingRerunsNothingFinishedAndIgnoresHalfRuns) {
+  const Fixture f = MakeFixture("resume");
+  SweepConfig c = TinyConfig(f, "  - {name: A, config: a.yaml}\n  - {name: B, config: b.yaml}\n");
+  const SweepRunOptions o = Options(f);
+  SweepSummary s;
+  ASSERT_TRUE(RunSweep(c, o, &s).ok());
+  ASSERT_EQ(s.ran, 4u);
+  ASSERT_EQ(CountLines(f.calls), 4);
+  const auto stamp = fs::last_write_time(o.out_dir + "/runs/seqA/A/trial_0/result.json");
+
+  // Again: nothing runs.
+  ASSERT_TRUE(RunSweep(c, o, &s).ok());
+  EXPECT_EQ(s.skipped, 4u);
+  EXPECT_EQ(s.ran, 0u);
+  EXPECT_EQ(CountLines(f.calls), 4);
+  EXPECT_EQ(fs::last_write_time(o.out_dir + "/runs/seqA/A/trial_0/result.json"), stamp);
+
+  // A killed run: a temporary folder with half its output, and a run folder
+  // without result.json. Neither counts; exactly those two run again.
+  fs::remove(o.out_dir + "/runs/seqA/B/trial_1/result.json");
+  fs::create_directories(o.out_dir + "/runs/seqA/B/trial_0.tmp.424242");
+  WriteText(o.out_dir + "/runs/seqA/B/trial_0.tmp.424242/trajectory.txt", "100.0 1 2");
+  fs::remove_all(o.out_dir + "/runs/seqA/B/trial_0");
+  std::vector<RunResult> results;
+  size_t missing = 0;
+  ASSERT_TRUE(CollectResults(c, o.out_dir, &results, &missing).ok());
+  EXPECT_EQ(missing, 2u);
+  ASSERT_TRUE(RunSweep(c, o, &s).ok());
+  EXPECT_EQ(s.skipped, 2u);
+  EXPECT_EQ(s.ran, 2u);
+  EXPECT_EQ(CountLines(f.calls), 6);
+  EXPECT_FALSE(fs::exists(o.out_dir + "/runs/seqA/B/trial_0.tmp.424242"));
+  EXPECT_TRUE(IsJobDone(o.out_dir, ExpandJobs(c)[2]));
+
+  // Changing one variant's config re-runs only that variant (its key changed).
+  WriteText(f.dir + "/sweep.yaml", ReadAll(f.dir + "/sweep.yaml") + "");
+  c.variants[1].overrides = YAML::Load("{noise: 0.03}");
+  ASSERT_TRUE(RunSweep(c, o, &s).ok());
+  EXPECT_EQ(s.skipped, 2u);
+  EXPECT_EQ(s.ran, 2u);
+  ASSERT_TRUE(CollectResults(c, o.out_dir, &results, &missing).ok());
+  ASSERT_EQ(results.size(), 4u);
+  EXPECT_NEAR(100 * results[2].errors.ate_rmse_m, 3.0, 0.06);
+}
+
+TEST(StudySweep, ProcessFailuresAreReportedKeptAsideAndRetried) {
+  const Fixture f = MakeFixture("boom");
+  const SweepConfig c = TinyConfig(f, "  - {name: A, config: a.yaml}\n  - {name: Boom, config: boom.yaml}\n");
+  const SweepRunOptions o = Options(f, 1);
+  SweepSummary s;
+  ASSERT_TRUE(RunSweep(c, o, &s).ok());
+  EXPECT_EQ(s.ran, 2u);
+  EXPECT_EQ(s.errors, 2u);
+  ASSERT_EQ(s.error_messages.size(), 2u);
+  EXPECT_THAT(s.error_messages[0], HasSubstr("exited with code 3"));
+  EXPECT_THAT(s.error_messages[0], HasSubstr("failing on purpose"));
+  EXPECT_TRUE(fs::exists(o.out_dir + "/failed/seqA/Boom/trial_0/log.txt"));
+  EXPECT_FALSE(fs::exists(o.out_dir + "/runs/seqA/Boom/trial_0"));
+  std::vector<RunResult> results;
+  size_t missing = 0;
+  ASSERT_TRUE(CollectResults(c, o.out_dir, &results, &missing).ok());
+  EXPECT_EQ(missing, 2u);
+  const SweepTables t = BuildTables(c, results);
+  EXPECT_THAT(t.ate_md, HasSubstr("| seqA | **1.5** | - [0/2 runs] |"));
+  // Resume retries only the failed runs.
+  ASSERT_TRUE(RunSweep(c, o, &s).ok());
+  EXPECT_EQ(s.skipped, 2u);
+  EXPECT_EQ(s.errors, 2u);
+}
+
+TEST(StudySweep, LambdaTableCountsBestScores) {
+  const Fixture f = MakeFixture("lambda");
+  const std::string text = "name: lam\ntrials: 1\nsequences:\n  - {name: s1, input: " + f.gt_path +
+                           ", groundtruth: " + f.gt_path + "}\n  - {name: s2, input: " + f.gt_path +
+                           ", groundtruth: " + f.gt_path +
+                           "}\nvariants:\n  - {name: TSEM, config: tsem.yaml}\nlambda_th: [10, 20, 40]\n";
+  WriteText(f.dir + "/lam.yaml", text);
+  const SweepConfig c = SweepConfig::FromFile(f.dir + "/lam.yaml");
+  const SweepRunOptions o = Options(f);
+  SweepSummary s;
+  ASSERT_TRUE(RunSweep(c, o, &s).ok());
+  ASSERT_EQ(s.ran, 6u);
+  std::vector<RunResult> results;
+  size_t missing = 0;
+  ASSERT_TRUE(CollectResults(c, o.out_dir, &results, &missing).ok());
+  EXPECT_TRUE(results[0].lambda_known);
+  EXPECT_NEAR(results[0].lambda_th, 10, 0);
+  const SweepTables t = BuildTables(c, results);
+  // noise = lambda / 1000 m, seed 1: ATE 1, 2, 4 cm.
+  EXPECT_THAT(t.lambda_md, HasSubstr("| Sequence (lambda_th) | 10 | 20 | 40 |"));
+  EXPECT_THAT(t.lambda_md, HasSubstr("| s1 | **1.0** | **2.0** | 4.0 |"));
+  EXPECT_THAT(t.lambda_md, HasSubstr("| Count of best score | **2** | **2** | 0 |"));
+  EXPECT_THAT(t.ate_md, HasSubstr("| Sequence | TSEM@lambda=10 | TSEM@lambda=20 | TSEM@lambda=40 |"));
+}
+
+TEST(StudySweep, EmitsJobListAndSlurmArrayAndRunsSingleJobs) {
+  const Fixture f = MakeFixture("emit");
+  const SweepConfig c = TinyConfig(f, "  - {name: A, config: a.yaml}\n  - {name: B, config: b.yaml}\n");
+  const SweepRunOptions o = Options(f);
+  size_t n = 0;
+  ASSERT_TRUE(EmitJobs(c, o.out_dir, {"/x/evtrack", "sweep", "--config", c.file, "--out", o.out_dir}, &n).ok());
+  EXPECT_EQ(n, 4u);
+  EXPECT_EQ(CountLines(o.out_dir + "/jobs.txt"), 4);
+  EXPECT_THAT(ReadAll(o.out_dir + "/jobs.txt"), HasSubstr("/x/evtrack sweep --config " + c.file));
+  EXPECT_THAT(ReadAll(o.out_dir + "/jobs.txt"), HasSubstr("--job 3\n"));
+  const std::string slurm = ReadAll(o.out_dir + "/slurm.sh");
+  EXPECT_THAT(slurm, HasSubstr("#SBATCH --array=0-3"));
+  EXPECT_THAT(slurm, HasSubstr("--job \"${SLURM_ARRAY_TASK_ID}\""));
+  // What a job-list line does: one job, atomically, skipped when done.
+  RunResult r;
+  ASSERT_TRUE(RunSingleJob(c, o, 3, &r).ok());
+  EXPECT_EQ(r.column, "B");
+  EXPECT_EQ(r.trial, 1);
+  EXPECT_NEAR(100 * r.errors.ate_rmse_m, 4.0, 0.08);
+  ASSERT_TRUE(RunSingleJob(c, o, 3, &r).ok());
+  EXPECT_EQ(CountLines(f.calls), 1);
+  EXPECT_FALSE(RunSingleJob(c, o, 4, &r).ok());
+  std::vector<RunResult> results;
+  size_t missing = 0;
+  ASSERT_TRUE(CollectResults(c, o.out_dir, &results, &missing).ok());
+  EXPECT_EQ(results.size(), 1u);
+  EXPECT_EQ(missing, 3u);
+}
+
+TEST(StudyTables, TwoLowestMaskSharesTies) {
+  using V = std::vector<std::optional<double>>;
+  EXPECT_THAT(TwoLowestMask(V{4.7, 4.0, 3.9, 3.7, 4.1}), ::testing::ElementsAre(false, false, true, true, false));
+  EXPECT_THAT(TwoLowestMask(V{3.4, 3.44, 3.6, std::nullopt}), ::testing::ElementsAre(true, true, false, false));
+  EXPECT_THAT(TwoLowestMask(V{4.6, 4.6, 4.6, 4.5, 4.4}), ::testing::ElementsAre(false, false, false, true, true));
+  EXPECT_THAT(TwoLowestMask(V{std::nullopt, 2.0}), ::testing::ElementsAre(false, true));
+}
+
+TEST(StudyFrames, FrameCsvErrorsNameFileAndLine) {
+  const std::string d = FreshDir("frames");
+  WriteText(d + "/frames.csv", "t,iterations,solve_ms,lost\n1.0,3,2.5,0\n1.01,x,2.5,0\n");
+  FrameStats s;
+  const Status st = ReadFrameStats(d + "/frames.csv", &s);
+  ASSERT_FALSE(st.ok());
+  EXPECT_THAT(st.message(), HasSubstr("frames.csv:3"));
+  EXPECT_THAT(st.message(), HasSubstr("'iterations'"));
+  WriteText(d + "/frames.csv", "t,iterations,solve_ms,lost\n1.0,3,2.5,0\n1.01,5,3.5,1\n");
+  ASSERT_TRUE(ReadFrameStats(d + "/frames.csv", &s).ok());
+  EXPECT_EQ(s.frames, 2);
+  EXPECT_EQ(s.lost_frames, 1);
+  EXPECT_NEAR(s.iterations.Mean(), 4.0, 1e-12);
+  EXPECT_NEAR(s.solve_ms.Std(), std::sqrt(0.5), 1e-12);
+}
+
+}  // namespace
+}  // namespace evtrack
