@@ -14,21 +14,22 @@ namespace {
 constexpr double kCutoffDecays = 24.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// exp(-a) for a in [0, 24], relative error < 2e-7, written so that GCC
+// exp(-a) for a in [0, 24], relative error < 3e-7, written so that GCC
 // vectorises it (no libm call): exp(-a) = 2^z, z = -a log2(e) = i + f with
-// i = round(z), |f| <= 1/2, 2^f by its degree-6 Taylor series in f ln 2
+// i = round(z), |f| <= 1/2 (split in double, so that the argument's rounding
+// does not grow with a), 2^f by its degree-6 Taylor series in w = f ln 2
 // (remainder < 1.3e-7), 2^i by building the float's exponent bits.
-inline float ExpNeg(float a) {
-  const float z = a * -1.4426950408889634f;          // <= 0
-  const int i = -static_cast<int>(0.5f - z);          // round(z) for z <= 0
-  const float f = (z - static_cast<float>(i)) * 0.6931471805599453f;  // in [-ln2/2, ln2/2]
+inline float ExpNeg(double a) {
+  const double z = a * -1.4426950408889634;            // <= 0
+  const int i = -static_cast<int>(0.5 - z);             // round(z) for z <= 0
+  const float w = static_cast<float>((z - static_cast<double>(i)) * 0.6931471805599453);
   float p = 1.f / 720.f;
-  p = p * f + 1.f / 120.f;
-  p = p * f + 1.f / 24.f;
-  p = p * f + 1.f / 6.f;
-  p = p * f + 0.5f;
-  p = p * f + 1.f;
-  p = p * f + 1.f;
+  p = p * w + 1.f / 120.f;
+  p = p * w + 1.f / 24.f;
+  p = p * w + 1.f / 6.f;
+  p = p * w + 0.5f;
+  p = p * w + 1.f;
+  p = p * w + 1.f;
   const int32_t bits = (i + 127) << 23;  // 2^i, i in [-35, 0]
   float scale;
   std::memcpy(&scale, &bits, sizeof(scale));
@@ -132,12 +133,12 @@ void TimeSurface::Positive(int64_t t_ns, float* out) const {
   // Pixels with t_last <= t_min are exactly 0 (also catches -inf = never).
   const double t_min = t_rel - kCutoffDecays * decay_ns;
   const double inv_decay = 1.0 / decay_ns;
-  const float cutoff = static_cast<float>(kCutoffDecays);
+  const double cutoff = kCutoffDecays;
   for (size_t i = 0; i < n; ++i) {
     const double tl = t_last[i];
     // Decays elapsed, clamped to [0, cutoff] (an event after t_ns shows as 255).
-    float a = static_cast<float>((t_rel - tl) * inv_decay);
-    a = a < 0.f ? 0.f : (a > cutoff ? cutoff : a);
+    double a = (t_rel - tl) * inv_decay;
+    a = a < 0.0 ? 0.0 : (a > cutoff ? cutoff : a);
     const float v = 255.f * ExpNeg(a);
     o[i] = tl > t_min ? v : 0.f;
   }

@@ -6,10 +6,11 @@
 // tracking image Ibar = 255 - G * I (Gaussian, 5x5 by default).
 //
 // Cost: AddEvents is O(1) per event (one LUT read, one store). Build is
-// O(W*H) per frame. Memory: one int64 per rectified pixel (~720 KB at
-// 346x260) plus scratch, independent of the stream length.
-// Pixels whose latest event is older than `cutoff` decays (exp(-cutoff)
-// < 1e-10 of full scale) are exactly 0.
+// O(W*H) per frame, vectorised (polynomial exp, relative error < 2e-7, no
+// libm call). Memory: one double per rectified pixel (~720 KB at 346x260)
+// plus scratch, independent of the stream length.
+// Pixels whose latest event is older than 24 decays (255 * exp(-24) ~ 1e-8)
+// are exactly 0.
 // The caller builds at a fixed rate (100 Hz in the paper and ESVO).
 #include <memory>
 #include <string>

@@ -181,3 +181,27 @@ TEST(TimeSurfaceOptions, CheckRejectsBadValues) {
 
 }  // namespace
 }  // namespace evtrack
+
+namespace evtrack {
+namespace {
+
+TEST(TimeSurface, ExpMatchesClosedFormOverTheWholeRange) {
+  const StereoRig rig = test::SmallRig();
+  TimeSurfaceOptions o;
+  o.blur_kernel = 1;
+  o.decay_s = 0.03;
+  TimeSurface ts(rig, CameraSide::kLeft, o);
+  EventStream s;
+  s.Append(0, 0, 0, 1);
+  ts.AddEvents(s.All());
+  double worst = 0;
+  for (int64_t dt = 0; dt < SecToNs(0.7); dt += 997 * kNsPerUs + 13) {
+    const double expected = 255.0 * std::exp(-NsToSec(dt) / 0.03);
+    const double got = ts.BuildPositive(dt)[0];
+    worst = std::max(worst, std::abs(got - expected) / expected);
+  }
+  EXPECT_LT(worst, 5e-7);
+}
+
+}  // namespace
+}  // namespace evtrack
