@@ -1,0 +1,382 @@
+#include "core/io/h5_events.h"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <limits>
+#include <type_traits>
+
+static_assert(std::is_same<hid_t, int64_t>::value, "HDF5 >= 1.10 (hid_t = int64_t) expected");
+static_assert(std::is_same<herr_t, int>::value, "herr_t = int expected");
+
+namespace evtrack {
+namespace h5 {
+
+void SilenceErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+Status CreateFile(const std::string& path, Handle* file) {
+  SilenceErrors();
+  hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+  H5Pset_obj_track_times(fcpl, false);  // root group object header
+  const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
+  H5Pclose(fcpl);
+  if (f < 0) return Status::Error(path + ": cannot create HDF5 file (folder missing or not writable?)");
+  *file = Handle(f, H5Fclose);
+  return Status::Ok();
+}
+
+Status OpenFileReadOnly(const std::string& path, Handle* file) {
+  SilenceErrors();
+  htri_t is = H5Fis_hdf5(path.c_str());
+  if (is <= 0) return Status::Error(path + ": not an HDF5 file (missing, truncated or damaged)");
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return Status::Error(path + ": cannot open HDF5 file (truncated or damaged?)");
+  *file = Handle(f, H5Fclose);
+  return Status::Ok();
+}
+
+Status OpenDataset(Id file, const std::string& file_name, const std::string& name, Handle* ds) {
+  // Check each path component so a missing group gives the same clear error.
+  std::string prefix;
+  size_t pos = 0;
+  while (true) {
+    const size_t slash = name.find('/', pos);
+    prefix = name.substr(0, slash == std::string::npos ? name.size() : slash);
+    if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0)
+      return Status::Error(file_name + ": dataset '" + name + "' is missing");
+    if (slash == std::string::npos) break;
+    pos = slash + 1;
+  }
+  const hid_t d = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+  if (d < 0) return Status::Error(file_name + ": '" + name + "' is not a readable dataset");
+  *ds = Handle(d, H5Dclose);
+  return Status::Ok();
+}
+
+Status CheckDataset(Id ds, const std::string& file_name, const std::string& name, bool want_float, int rank,
+                    std::vector<uint64_t>* dims) {
+  Handle type(H5Dget_type(ds), H5Tclose);
+  const H5T_class_t cls = H5Tget_class(type.get());
+  if (want_float ? cls != H5T_FLOAT : cls != H5T_INTEGER)
+    return Status::Error(file_name + ": dataset '" + name + "' has the wrong type (expected " +
+                         (want_float ? "floating point" : "integer") + ")");
+  Handle space(H5Dget_space(ds), H5Sclose);
+  const int r = H5Sget_simple_extent_ndims(space.get());
+  if (r != rank)
+    return Status::Error(file_name + ": dataset '" + name + "' has rank " + std::to_string(r) + ", expected " +
+                         std::to_string(rank));
+  std::vector<hsize_t> d(std::max(r, 0), 0);
+  if (r > 0) H5Sget_simple_extent_dims(space.get(), d.data(), nullptr);
+  dims->assign(d.begin(), d.end());
+  return Status::Ok();
+}
+
+Status ReadRange1D(Id ds, Id mem_type, uint64_t begin, uint64_t count, void* buf, const std::string& file_name,
+                   const std::string& name) {
+  if (count == 0) return Status::Ok();
+  Handle fspace(H5Dget_space(ds), H5Sclose);
+  const hsize_t start[1] = {begin}, cnt[1] = {count};
+  if (H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, cnt, nullptr) < 0)
+    return Status::Error(file_name + ": dataset '" + name + "': bad range " + std::to_string(begin));
+  Handle mspace(H5Screate_simple(1, cnt, nullptr), H5Sclose);
+  if (H5Dread(ds, mem_type, mspace.get(), fspace.get(), H5P_DEFAULT, buf) < 0)
+    return Status::Error(file_name + ": cannot read dataset '" + name + "' at element " + std::to_string(begin) +
+                         " (file truncated or damaged, or a compression filter is missing)");
+  return Status::Ok();
+}
+
+}  // namespace h5
+
+namespace {
+
+constexpr hsize_t kChunk = 65536;
+constexpr size_t kWriteBuffer = 1 << 18;
+
+Status CreateExtendible(hid_t parent, const std::string& file, const char* name, hid_t file_type, bool shuffle,
+                        h5::Handle* out) {
+  const hsize_t dims[1] = {0}, maxdims[1] = {H5S_UNLIMITED}, chunk[1] = {kChunk};
+  h5::Handle space(H5Screate_simple(1, dims, maxdims), H5Sclose);
+  h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  H5Pset_chunk(dcpl.get(), 1, chunk);
+  if (shuffle) H5Pset_shuffle(dcpl.get());
+  H5Pset_deflate(dcpl.get(), 1);
+  H5Pset_obj_track_times(dcpl.get(), false);
+  const hid_t d = H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT);
+  if (d < 0) return Status::Error(file + ": cannot create dataset '" + name + "'");
+  *out = h5::Handle(d, H5Dclose);
+  return Status::Ok();
+}
+
+Status AppendRange(hid_t ds, hid_t mem_type, hsize_t old_n, hsize_t count, const void* buf, const std::string& file,
+                   const char* name) {
+  if (count == 0) return Status::Ok();
+  const hsize_t new_dims[1] = {old_n + count};
+  if (H5Dset_extent(ds, new_dims) < 0) return Status::Error(file + ": cannot extend dataset '" + name + "'");
+  h5::Handle fspace(H5Dget_space(ds), H5Sclose);
+  const hsize_t start[1] = {old_n}, cnt[1] = {count};
+  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, cnt, nullptr);
+  h5::Handle mspace(H5Screate_simple(1, cnt, nullptr), H5Sclose);
+  if (H5Dwrite(ds, mem_type, mspace.get(), fspace.get(), H5P_DEFAULT, buf) < 0)
+    return Status::Error(file + ": cannot write dataset '" + name + "' (disk full?)");
+  return Status::Ok();
+}
+
+int64_t FloorDiv(int64_t a, int64_t b) { return a / b - ((a % b != 0) && ((a < 0) != (b < 0))); }
+
+}  // namespace
+
+H5EventWriter::~H5EventWriter() {
+  if (open_) Close();
+}
+
+Status H5EventWriter::Open(const std::string& path, int64_t t_offset_us) {
+  path_ = path;
+  t_offset_us_ = t_offset_us;
+  n_ = 0;
+  last_t_us_ = 0;
+  counts_ = EventCounts();
+  ms_to_idx_.clear();
+  EVTRACK_RETURN_IF_ERROR(h5::CreateFile(path, &file_));
+  h5::Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
+  H5Pset_obj_track_times(gcpl.get(), false);
+  h5::Handle group(H5Gcreate2(file_.get(), "events", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose);
+  if (!group.valid()) return Status::Error(path + ": cannot create group 'events'");
+  EVTRACK_RETURN_IF_ERROR(CreateExtendible(group.get(), path, "x", H5T_STD_U16LE, true, &dx_));
+  EVTRACK_RETURN_IF_ERROR(CreateExtendible(group.get(), path, "y", H5T_STD_U16LE, true, &dy_));
+  EVTRACK_RETURN_IF_ERROR(CreateExtendible(group.get(), path, "t", H5T_STD_U32LE, true, &dt_));
+  EVTRACK_RETURN_IF_ERROR(CreateExtendible(group.get(), path, "p", H5T_STD_U8LE, false, &dp_));
+  bx_.clear();
+  by_.clear();
+  bt_.clear();
+  bp_.clear();
+  open_ = true;
+  return Status::Ok();
+}
+
+Status H5EventWriter::Append(const EventView& ev) {
+  if (!open_) return Status::Error(path_ + ": writer is not open");
+  for (size_t i = 0; i < ev.size; ++i) {
+    const int64_t t_us = FloorDiv(ev.t_ns[i], 1000) - t_offset_us_;
+    if (t_us < 0 || t_us > static_cast<int64_t>(std::numeric_limits<uint32_t>::max()))
+      return Status::Error(path_ + ": event time " + std::to_string(ev.t_ns[i]) +
+                           " ns is outside [t_offset, t_offset + 2^32 us)");
+    if (t_us < last_t_us_) return Status::Error(path_ + ": events are not time-sorted at event " +
+                                                std::to_string(n_ + bt_.size()));
+    last_t_us_ = t_us;
+    const uint64_t idx = n_ + bt_.size();
+    while (static_cast<int64_t>(ms_to_idx_.size()) * 1000 <= t_us) ms_to_idx_.push_back(idx);
+    bx_.push_back(ev.x[i]);
+    by_.push_back(ev.y[i]);
+    bt_.push_back(static_cast<uint32_t>(t_us));
+    bp_.push_back(ev.polarity[i] ? 1 : 0);
+    if (ev.polarity[i]) ++counts_.positive; else ++counts_.negative;
+    ++counts_.total;
+    if (bt_.size() >= kWriteBuffer) EVTRACK_RETURN_IF_ERROR(Flush());
+  }
+  return Status::Ok();
+}
+
+Status H5EventWriter::Flush() {
+  const hsize_t k = bt_.size();
+  EVTRACK_RETURN_IF_ERROR(AppendRange(dx_.get(), H5T_NATIVE_UINT16, n_, k, bx_.data(), path_, "events/x"));
+  EVTRACK_RETURN_IF_ERROR(AppendRange(dy_.get(), H5T_NATIVE_UINT16, n_, k, by_.data(), path_, "events/y"));
+  EVTRACK_RETURN_IF_ERROR(AppendRange(dt_.get(), H5T_NATIVE_UINT32, n_, k, bt_.data(), path_, "events/t"));
+  EVTRACK_RETURN_IF_ERROR(AppendRange(dp_.get(), H5T_NATIVE_UINT8, n_, k, bp_.data(), path_, "events/p"));
+  n_ += k;
+  bx_.clear();
+  by_.clear();
+  bt_.clear();
+  bp_.clear();
+  return Status::Ok();
+}
+
+Status H5EventWriter::Close() {
+  if (!open_) return Status::Ok();
+  open_ = false;
+  Status s = Flush();
+  // ms_to_idx up to floor(t_last / 1000) + 1, last entry = number of events.
+  const int64_t k_last = n_ > 0 ? last_t_us_ / 1000 + 1 : 0;
+  while (static_cast<int64_t>(ms_to_idx_.size()) <= k_last) ms_to_idx_.push_back(n_);
+  if (s.ok()) {
+    h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    H5Pset_obj_track_times(dcpl.get(), false);
+    const hsize_t dims[1] = {ms_to_idx_.size()};
+    h5::Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose);
+    h5::Handle d(H5Dcreate2(file_.get(), "ms_to_idx", H5T_STD_U64LE, space.get(), H5P_DEFAULT, dcpl.get(),
+                            H5P_DEFAULT),
+                 H5Dclose);
+    if (!d.valid() || H5Dwrite(d.get(), H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, ms_to_idx_.data()) < 0)
+      s = Status::Error(path_ + ": cannot write dataset 'ms_to_idx'");
+    h5::Handle scalar(H5Screate(H5S_SCALAR), H5Sclose);
+    h5::Handle o(H5Dcreate2(file_.get(), "t_offset", H5T_STD_I64LE, scalar.get(), H5P_DEFAULT, dcpl.get(),
+                            H5P_DEFAULT),
+                 H5Dclose);
+    if (s.ok() && (!o.valid() || H5Dwrite(o.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &t_offset_us_) < 0))
+      s = Status::Error(path_ + ": cannot write dataset 't_offset'");
+  }
+  dx_.Reset();
+  dy_.Reset();
+  dt_.Reset();
+  dp_.Reset();
+  if (file_.valid() && H5Fclose(file_.get()) < 0 && s.ok()) s = Status::Error(path_ + ": cannot close (disk full?)");
+  file_ = h5::Handle();
+  return s;
+}
+
+Status WriteH5Events(const std::string& path, const EventStream& events, int64_t t_offset_us) {
+  if (t_offset_us < 0) t_offset_us = events.empty() ? 0 : FloorDiv(events.t_front_ns(), 1000);
+  H5EventWriter w;
+  EVTRACK_RETURN_IF_ERROR(w.Open(path, t_offset_us));
+  EVTRACK_RETURN_IF_ERROR(w.Append(events.All()));
+  return w.Close();
+}
+
+// ---------------------------------------------------------------- reader
+
+Status H5EventReader::Open(const std::string& path, std::unique_ptr<H5EventReader>* out) {
+  std::unique_ptr<H5EventReader> r(new H5EventReader());
+  r->path_ = path;
+  EVTRACK_RETURN_IF_ERROR(h5::OpenFileReadOnly(path, &r->file_));
+  const hid_t f = r->file_.get();
+  std::vector<uint64_t> dims;
+  const char* names[4] = {"events/x", "events/y", "events/t", "events/p"};
+  h5::Handle* handles[4] = {&r->dx_, &r->dy_, &r->dt_, &r->dp_};
+  uint64_t n = 0;
+  for (int i = 0; i < 4; ++i) {
+    EVTRACK_RETURN_IF_ERROR(h5::OpenDataset(f, path, names[i], handles[i]));
+    EVTRACK_RETURN_IF_ERROR(h5::CheckDataset(handles[i]->get(), path, names[i], false, 1, &dims));
+    if (i == 0) n = dims[0];
+    if (dims[0] != n)
+      return Status::Error(path + ": dataset '" + names[i] + "' has " + std::to_string(dims[0]) +
+                           " elements but 'events/x' has " + std::to_string(n));
+  }
+  r->n_ = n;
+  // t_offset: scalar (or 1-element) integer; absent -> 0.
+  if (H5Lexists(f, "t_offset", H5P_DEFAULT) > 0) {
+    h5::Handle d;
+    EVTRACK_RETURN_IF_ERROR(h5::OpenDataset(f, path, "t_offset", &d));
+    h5::Handle type(H5Dget_type(d.get()), H5Tclose);
+    if (H5Tget_class(type.get()) != H5T_INTEGER)
+      return Status::Error(path + ": dataset 't_offset' has the wrong type (expected integer)");
+    h5::Handle space(H5Dget_space(d.get()), H5Sclose);
+    if (H5Sget_simple_extent_npoints(space.get()) != 1)
+      return Status::Error(path + ": dataset 't_offset' must hold exactly one value");
+    int64_t off = 0;
+    if (H5Dread(d.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &off) < 0)
+      return Status::Error(path + ": cannot read dataset 't_offset' (file truncated or damaged?)");
+    r->t_offset_us_ = off;
+  }
+  if (H5Lexists(f, "ms_to_idx", H5P_DEFAULT) > 0) {
+    h5::Handle d;
+    EVTRACK_RETURN_IF_ERROR(h5::OpenDataset(f, path, "ms_to_idx", &d));
+    EVTRACK_RETURN_IF_ERROR(h5::CheckDataset(d.get(), path, "ms_to_idx", false, 1, &dims));
+    r->ms_to_idx_.resize(dims[0]);
+    EVTRACK_RETURN_IF_ERROR(
+        h5::ReadRange1D(d.get(), H5T_NATIVE_UINT64, 0, dims[0], r->ms_to_idx_.data(), path, "ms_to_idx"));
+    for (size_t k = 0; k < r->ms_to_idx_.size(); ++k) {
+      if (r->ms_to_idx_[k] > n || (k > 0 && r->ms_to_idx_[k] < r->ms_to_idx_[k - 1]))
+        return Status::Error(path + ": dataset 'ms_to_idx' is inconsistent at entry " + std::to_string(k));
+    }
+  }
+  int64_t t0 = 0, t1 = 0;
+  if (n > 0) {
+    EVTRACK_RETURN_IF_ERROR(r->ReadT(0, &t0));
+    EVTRACK_RETURN_IF_ERROR(r->ReadT(n - 1, &t1));
+    if (t1 < t0) return Status::Error(path + ": dataset 'events/t' is not time-sorted (last < first)");
+  }
+  r->t_first_ns_ = (r->t_offset_us_ + t0) * 1000;
+  r->t_last_ns_ = (r->t_offset_us_ + t1) * 1000;
+  *out = std::move(r);
+  return Status::Ok();
+}
+
+Status H5EventReader::ReadT(uint64_t i, int64_t* t) {
+  return h5::ReadRange1D(dt_.get(), H5T_NATIVE_INT64, i, 1, t, path_, "events/t");
+}
+
+Status H5EventReader::LowerBound(int64_t t_rel, uint64_t* idx) {
+  if (t_rel <= 0 || n_ == 0) {
+    *idx = 0;
+    return Status::Ok();
+  }
+  uint64_t lo = 0, hi = n_;
+  if (!ms_to_idx_.empty()) {
+    const uint64_t k = static_cast<uint64_t>(t_rel / 1000);
+    const uint64_t last = ms_to_idx_.size() - 1;
+    if (k > last) {
+      lo = ms_to_idx_[last];
+    } else {
+      lo = ms_to_idx_[k];
+      if (k + 1 <= last) hi = ms_to_idx_[k + 1];
+    }
+  }
+  // Binary search in [lo, hi), narrowing with single reads, then one block.
+  while (hi - lo > 4096) {
+    const uint64_t mid = lo + (hi - lo) / 2;
+    int64_t t = 0;
+    EVTRACK_RETURN_IF_ERROR(ReadT(mid, &t));
+    if (t < t_rel) lo = mid + 1; else hi = mid;
+  }
+  tbuf_.resize(hi - lo);
+  EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(dt_.get(), H5T_NATIVE_INT64, lo, hi - lo, tbuf_.data(), path_, "events/t"));
+  *idx = lo + (std::lower_bound(tbuf_.begin(), tbuf_.end(), t_rel) - tbuf_.begin());
+  return Status::Ok();
+}
+
+Status H5EventReader::Seek(int64_t t_ns) {
+  // First event with (off + t) * 1000 >= t_ns  <=>  t >= ceil(t_ns / 1000) - off.
+  const int64_t t_rel = -FloorDiv(-t_ns, 1000) - t_offset_us_;
+  return LowerBound(t_rel, &cursor_);
+}
+
+Status H5EventReader::ReadUntil(int64_t t_end_ns, EventStream* out) {
+  if (Done()) return Status::Ok();
+  const int64_t t_rel = -FloorDiv(-t_end_ns, 1000) - t_offset_us_;
+  uint64_t end = 0;
+  EVTRACK_RETURN_IF_ERROR(LowerBound(t_rel, &end));
+  if (end <= cursor_) return Status::Ok();
+  EVTRACK_RETURN_IF_ERROR(ReadIndexRange(cursor_, end, out));
+  cursor_ = end;
+  return Status::Ok();
+}
+
+Status H5EventReader::ReadIndexRange(uint64_t begin, uint64_t end, EventStream* out) {
+  end = std::min(end, n_);
+  constexpr uint64_t kBlock = 1 << 20;
+  int64_t prev = std::numeric_limits<int64_t>::min();
+  for (uint64_t b = begin; b < end; b += kBlock) {
+    const uint64_t k = std::min(kBlock, end - b);
+    xbuf_.resize(k);
+    ybuf_.resize(k);
+    tbuf_.resize(k);
+    pbuf_.resize(k);
+    EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(dx_.get(), H5T_NATIVE_UINT16, b, k, xbuf_.data(), path_, "events/x"));
+    EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(dy_.get(), H5T_NATIVE_UINT16, b, k, ybuf_.data(), path_, "events/y"));
+    EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(dt_.get(), H5T_NATIVE_INT64, b, k, tbuf_.data(), path_, "events/t"));
+    EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(dp_.get(), H5T_NATIVE_UINT8, b, k, pbuf_.data(), path_, "events/p"));
+    for (uint64_t i = 0; i < k; ++i) {
+      const int64_t t = tbuf_[i];
+      if (t < prev)
+        return Status::Error(path_ + ": dataset 'events/t' is not time-sorted at element " + std::to_string(b + i));
+      prev = t;
+      out->Append(xbuf_[i], ybuf_[i], (t_offset_us_ + t) * 1000, pbuf_[i] ? 1 : 0);
+    }
+  }
+  return Status::Ok();
+}
+
+Status H5EventReader::CountPolarities(EventCounts* c) {
+  *c = EventCounts();
+  constexpr uint64_t kBlock = 1 << 20;
+  for (uint64_t b = 0; b < n_; b += kBlock) {
+    const uint64_t k = std::min(kBlock, n_ - b);
+    pbuf_.resize(k);
+    EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(dp_.get(), H5T_NATIVE_UINT8, b, k, pbuf_.data(), path_, "events/p"));
+    for (uint8_t p : pbuf_) c->positive += p ? 1 : 0;
+  }
+  c->total = n_;
+  c->negative = n_ - c->positive;
+  return Status::Ok();
+}
+
+}  // namespace evtrack

@@ -1,0 +1,159 @@
+#pragma once
+// Events in HDF5, DSEC layout (https://dsec.ifi.uzh.ch/data-format/):
+//   events/x    u16   column
+//   events/y    u16   row
+//   events/t    u32   microseconds since t_offset
+//   events/p    u8    polarity, 1 = ON
+//   t_offset    i64   scalar, microseconds (absolute time of t = 0)
+//   ms_to_idx   u64   ms_to_idx[k] = index of the first event with t >= 1000 k
+//                     (k = 0 .. floor(t_last / 1000) + 1, so the last entry is
+//                     the number of events)
+// Absolute event time in ns = (t_offset + t) * 1000. Times that are not whole
+// microseconds are truncated towards -infinity when written, so a round trip is
+// exact only for whole-microsecond stamps (the simulator emits only those).
+//
+// Files are written chunked + deflate(+shuffle), without object timestamps,
+// so the same input gives byte-identical files. The reader accepts any integer
+// storage type (HDF5 converts) and does not need ms_to_idx (it is used to seek
+// when present); it never loads the whole file. Compressed chunks need the
+// matching HDF5 filter (deflate is built in; Blosc needs a plugin).
+//
+// Errors name the file and the dataset.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/events.h"
+#include "core/io/sequence.h"
+#include "core/status.h"
+
+namespace evtrack {
+
+namespace h5 {
+// HDF5 identifiers (hid_t is int64_t since HDF5 1.10; checked in the .cc), so
+// this header does not need hdf5.h.
+using Id = int64_t;
+// Owning wrapper of an HDF5 id with the matching close function (H5Fclose, ...).
+class Handle {
+ public:
+  using Closer = int (*)(Id);
+  Handle() = default;
+  Handle(Id id, Closer close) : id_(id), close_(close) {}
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) {
+      Reset();
+      id_ = o.id_;
+      close_ = o.close_;
+      o.id_ = -1;
+    }
+    return *this;
+  }
+  ~Handle() { Reset(); }
+  void Reset() {
+    if (id_ >= 0 && close_) close_(id_);
+    id_ = -1;
+  }
+  Id get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+
+ private:
+  Id id_ = -1;
+  Closer close_ = nullptr;
+};
+
+// Silences HDF5's automatic error stack printing (errors become Status).
+void SilenceErrors();
+// Creates a file for writing (truncating), without object timestamps.
+Status CreateFile(const std::string& path, Handle* file);
+Status OpenFileReadOnly(const std::string& path, Handle* file);
+// Opens `name` (may contain '/'); error "<file>: dataset '<name>' is missing".
+Status OpenDataset(Id file, const std::string& file_name, const std::string& name, Handle* ds);
+// Checks that a dataset has integer (or float, if allow_float) type and the
+// given rank; returns its dims.
+Status CheckDataset(Id ds, const std::string& file_name, const std::string& name, bool want_float, int rank,
+                    std::vector<uint64_t>* dims);
+// Reads elements [begin, begin + count) of a 1-D dataset into buf (converted
+// to mem_type).
+Status ReadRange1D(Id ds, Id mem_type, uint64_t begin, uint64_t count, void* buf, const std::string& file_name,
+                   const std::string& name);
+}  // namespace h5
+
+// Streaming writer: Append in time order, then Close (which writes ms_to_idx).
+class H5EventWriter {
+ public:
+  H5EventWriter() = default;
+  ~H5EventWriter();
+  // t_offset_us: absolute time (us) of t = 0; every event must have
+  // t_ns >= t_offset_us * 1000 and t < t_offset + 2^32 us (~71 min).
+  Status Open(const std::string& path, int64_t t_offset_us);
+  // Events must be time-sorted and not earlier than the previous batch.
+  Status Append(const EventView& events);
+  Status Close();
+  uint64_t size() const { return n_; }
+  const EventCounts& counts() const { return counts_; }
+
+ private:
+  Status Flush();
+  std::string path_;
+  h5::Handle file_, dx_, dy_, dt_, dp_;
+  int64_t t_offset_us_ = 0;
+  uint64_t n_ = 0;
+  int64_t last_t_us_ = 0;
+  EventCounts counts_;
+  std::vector<uint16_t> bx_, by_;
+  std::vector<uint32_t> bt_;
+  std::vector<uint8_t> bp_;
+  std::vector<uint64_t> ms_to_idx_;
+  bool open_ = false;
+};
+
+// Writes a whole stream; t_offset = first event's microsecond (0 if empty)
+// unless t_offset_us >= 0 is given.
+Status WriteH5Events(const std::string& path, const EventStream& events, int64_t t_offset_us = -1);
+
+// Reader for DSEC-layout files, delivering events in slices.
+class H5EventReader : public EventSource {
+ public:
+  static Status Open(const std::string& path, std::unique_ptr<H5EventReader>* out);
+
+  Status ReadUntil(int64_t t_end_ns, EventStream* out) override;
+  bool Done() const override { return cursor_ >= n_; }
+
+  uint64_t size() const { return n_; }
+  // Times of the first / last event (t_offset if empty).
+  int64_t t_begin_ns() const { return t_first_ns_; }
+  int64_t t_end_ns() const { return t_last_ns_; }
+  int64_t t_offset_us() const { return t_offset_us_; }
+  bool has_ms_to_idx() const { return !ms_to_idx_.empty(); }
+  // Moves the cursor to the first event with t_ns >= t (uses ms_to_idx).
+  Status Seek(int64_t t_ns);
+  // Reads events [begin, end) by index.
+  Status ReadIndexRange(uint64_t begin, uint64_t end, EventStream* out);
+  // Counts polarities by reading events/p in chunks.
+  Status CountPolarities(EventCounts* counts);
+  const std::string& path() const { return path_; }
+
+ private:
+  H5EventReader() = default;
+  // Index of the first event with t_us >= t_us_query (binary search over the
+  // file, narrowed by ms_to_idx).
+  Status LowerBound(int64_t t_us_rel, uint64_t* idx);
+  Status ReadT(uint64_t i, int64_t* t_us_rel);
+
+  std::string path_;
+  h5::Handle file_, dx_, dy_, dt_, dp_;
+  uint64_t n_ = 0;
+  uint64_t cursor_ = 0;
+  int64_t t_offset_us_ = 0;
+  int64_t t_first_ns_ = 0, t_last_ns_ = 0;
+  std::vector<uint64_t> ms_to_idx_;
+  std::vector<int64_t> tbuf_;
+  std::vector<uint16_t> xbuf_, ybuf_;
+  std::vector<uint8_t> pbuf_;
+};
+
+}  // namespace evtrack
