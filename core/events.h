@@ -75,6 +75,14 @@ class EventStream {
   void EraseBefore(int64_t t_ns);
   // Drops the oldest events so that at most n remain.
   void KeepLatest(size_t n);
+  // Drops the newest events so that at most n remain (keeps [0, n)).
+  void Truncate(size_t n) {
+    if (n >= size()) return;
+    x_.resize(n);
+    y_.resize(n);
+    t_.resize(n);
+    p_.resize(n);
+  }
 
   size_t CountPositive() const;
 

@@ -416,12 +416,16 @@ Status BagCursor::LoadChunk(const BagChunkInfo& ch) {
     }
     LZ4F_dctx* ctx = static_cast<LZ4F_dctx*>(lz4_ctx_);
     LZ4F_resetDecompressionContext(ctx);
-    data_.resize(size);
+    // LZ4F decodes straight into dst only when dst can hold a whole block
+    // (up to 4 MB); otherwise it goes through its own buffer. Give it room.
+    data_.resize(static_cast<size_t>(size) + (4u << 20));
     size_t in_pos = 0, out_pos = 0;
     size_t rc = 1;
     while (rc != 0) {
       size_t in_n = raw_.size() - in_pos, out_n = data_.size() - out_pos;
-      rc = LZ4F_decompress(ctx, data_.data() + out_pos, &out_n, raw_.data() + in_pos, &in_n, nullptr);
+      LZ4F_decompressOptions_t opts{};
+      opts.stableDst = 1;
+      rc = LZ4F_decompress(ctx, data_.data() + out_pos, &out_n, raw_.data() + in_pos, &in_n, &opts);
       if (LZ4F_isError(rc))
         return Status::Error(where + "does not decompress (lz4: " + LZ4F_getErrorName(rc) + ")");
       in_pos += in_n;

@@ -28,6 +28,35 @@ class BagEventSource : public EventSource {
       : cursor_(std::move(cursor)), width_(width), height_(height) {}
 
   Status ReadUntil(int64_t t_end_ns, EventStream* out) override {
+    // Fast path (no copy): with nothing pending, messages are decoded straight
+    // into *out; only the tail of the last one (t >= t_end) is kept back.
+    while (!cursor_done_ && head_ == pending_.size() && !unsorted_) {
+      BagMessage m;
+      if (!cursor_->Next(&m)) {
+        if (!cursor_->status().ok()) return cursor_->status();
+        cursor_done_ = true;
+        break;
+      }
+      const size_t before = out->size();
+      pending_.Clear();
+      head_ = 0;
+      EVTRACK_RETURN_IF_ERROR(Decode(m, out));
+      const auto& t = out->t_ns();
+      if (before > 0 && out->size() > before && t[before] < t[before - 1]) {
+        // Overlaps what this call already delivered: sort those together.
+        pending_.Append(out->SliceIndex(before, out->size()));
+        TruncateTo(out, before);
+        unsorted_ = true;
+        break;
+      }
+      if (out->size() > before && t.back() >= t_end_ns) {
+        size_t k = std::lower_bound(t.begin() + before, t.end(), t_end_ns) - t.begin();
+        if (!std::is_sorted(t.begin() + before, t.end())) k = before, unsorted_ = true;
+        pending_.Append(out->SliceIndex(k, out->size()));
+        TruncateTo(out, k);
+        break;
+      }
+    }
     while (!cursor_done_ && (head_ == pending_.size() || pending_.t_back_ns() < t_end_ns)) {
       if (head_ == pending_.size() && head_ > 0) {
         pending_.Clear();
@@ -40,7 +69,7 @@ class BagEventSource : public EventSource {
         break;
       }
       const size_t before = pending_.size();
-      EVTRACK_RETURN_IF_ERROR(Decode(m));
+      EVTRACK_RETURN_IF_ERROR(Decode(m, &pending_));
       if (before > 0 && pending_.size() > before && pending_.t_ns()[before] < pending_.t_ns()[before - 1])
         unsorted_ = true;
     }
@@ -66,7 +95,11 @@ class BagEventSource : public EventSource {
   bool Done() const override { return cursor_done_ && head_ == pending_.size(); }
 
  private:
-  Status Decode(const BagMessage& m) {
+  static void TruncateTo(EventStream* s, size_t n) { s->Truncate(n); }
+
+  // Decodes one message, appending to *dst.
+  Status Decode(const BagMessage& m, EventStream* dst) {
+    EventStream& pending_ = *dst;  // (named as the buffer it usually is)
     const size_t before = pending_.size();
     uint32_t w = width_, h = height_;
     if (m.connection->type == kEventArray) {
