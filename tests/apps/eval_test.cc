@@ -1,0 +1,144 @@
+// `evtrack eval` end to end: JSON keys and values on known inputs, refusals.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/io/tum.h"
+#include "core/time.h"
+
+namespace evtrack {
+namespace {
+
+struct CmdResult {
+  int code = -1;
+  std::string out;
+};
+
+// Runs a shell command; stdout (and stderr, with merge_stderr) captured.
+CmdResult RunCmd(const std::string& cmd, bool merge_stderr = false) {
+  CmdResult r;
+  FILE* p = popen((cmd + (merge_stderr ? " 2>&1" : " 2>/dev/null")).c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof(buf), p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string Dir() {
+  const std::string d = ::testing::TempDir() + "/evtrack_apps_eval";
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+// 3 s at 100 Hz; stamps exact in ns (50 s + i * 10 ms + offset).
+Trajectory Line(double speed, int64_t t_offset_ns = 0) {
+  Trajectory t;
+  for (int i = 0; i <= 300; ++i) {
+    const double s = 0.01 * i;
+    t.Append(50 * kNsPerSec + i * 10 * kNsPerMs + t_offset_ns,
+             SE3(ExpSO3(Eigen::Vector3d(0.0, 0.0, 0.3 * s)), Eigen::Vector3d(speed * s, 0.2 * std::sin(3 * s), 0)));
+  }
+  return t;
+}
+
+const std::string kBin = EVTRACK_BIN;
+
+TEST(AppsEval, JsonKeysAndValuesOnARigidOffset) {
+  const std::string gt = Dir() + "/gt.txt", est = Dir() + "/est.txt";
+  ASSERT_TRUE(WriteTum(gt, Line(1.0)).ok());
+  const Trajectory line = Line(1.0);
+  Trajectory e;
+  const SE3 T_off(ExpSO3(Eigen::Vector3d(0.1, 0.2, 0.3)), Eigen::Vector3d(0.05, 0, 0));
+  for (const StampedPose& p : line.poses()) e.Append(p.t_ns, T_off * p.T_world_cam);
+  ASSERT_TRUE(WriteTum(est, e).ok());
+  CmdResult r = RunCmd(kBin + " eval --gt " + gt + " --est " + est + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* k : {"matched_poses", "ate_rmse_m", "ate_mean_m", "ate_median_m", "ate_max_m", "rot_rmse_deg",
+                        "rpe_trans_rmse_m", "rpe_rot_rmse_deg"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["matched_poses"].get<int>(), 301);
+  EXPECT_NEAR(j["ate_rmse_m"].get<double>(), 0, 1e-6);  // TUM keeps 9 decimals
+  EXPECT_NEAR(j["rpe_trans_rmse_m"].get<double>(), 0, 1e-6);
+  // Without alignment the rotated offset shows.
+  r = RunCmd(kBin + " eval --gt " + gt + " --est " + est + " --align none --json");
+  ASSERT_EQ(r.code, 0);
+  EXPECT_GT(nlohmann::json::parse(r.out)["ate_rmse_m"].get<double>(), 0.1);
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["rot_rmse_deg"].get<double>(),
+              RotationAngle(T_off.rotation()) * 180 / M_PI, 1e-4);
+  // Text mode names the figures.
+  r = RunCmd(kBin + " eval --gt " + gt + " --est " + est);
+  ASSERT_EQ(r.code, 0);
+  EXPECT_THAT(r.out, ::testing::HasSubstr("ATE [m]:"));
+  EXPECT_THAT(r.out, ::testing::HasSubstr("matched poses: 301"));
+}
+
+TEST(AppsEval, ScaleNeedsSim3AndMaxDtAndAssociationFlagsWork) {
+  const std::string gt = Dir() + "/gt2.txt", est = Dir() + "/est2.txt", late = Dir() + "/late.txt";
+  ASSERT_TRUE(WriteTum(gt, Line(1.0)).ok());
+  const Trajectory line = Line(1.0);
+  Trajectory e;
+  for (const StampedPose& p : line.poses())
+    e.Append(p.t_ns, SE3(p.T_world_cam.rotation(), 0.5 * p.T_world_cam.translation()));
+  ASSERT_TRUE(WriteTum(est, e).ok());
+  CmdResult r = RunCmd(kBin + " eval --gt " + gt + " --est " + est + " --align sim3 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["ate_rmse_m"].get<double>(), 0, 1e-6);
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["scale"].get<double>(), 2.0, 1e-6);
+  r = RunCmd(kBin + " eval --gt " + gt + " --est " + est + " --align se3 --json");
+  EXPECT_GT(nlohmann::json::parse(r.out)["ate_rmse_m"].get<double>(), 0.05);
+  // 5 ms late against 10 ms GT spacing: every estimate is exactly 5 ms from
+  // two GT poses. max-dt 4 ms matches none; 5 ms matches all under evo's
+  // inclusive rule and none under rpg's strict one.
+  ASSERT_TRUE(WriteTum(late, Line(1.0, 5 * kNsPerMs)).ok());
+  r = RunCmd(kBin + " eval --gt " + gt + " --est " + late + " --max-dt 0.004", true);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, ::testing::HasSubstr("only 0 pose(s)"));
+  r = RunCmd(kBin + " eval --gt " + gt + " --est " + late + " --max-dt 0.005 --assoc nearest --json");
+  ASSERT_EQ(r.code, 0);  // evo's rule is inclusive: |dt| = 5 ms matches
+  EXPECT_EQ(nlohmann::json::parse(r.out)["matched_poses"].get<int>(), 301);
+  r = RunCmd(kBin + " eval --gt " + gt + " --est " + late + " --max-dt 0.005 --assoc unique", true);
+  EXPECT_EQ(r.code, 1);  // rpg's rule is strict
+  r = RunCmd(kBin + " eval --gt " + gt + " --est " + est + " --rpe-delta-m 0.5 --json");
+  ASSERT_EQ(r.code, 0);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["rpe_delta_m"].get<double>(), 0.5);
+  EXPECT_GT(nlohmann::json::parse(r.out)["rpe_pairs"].get<int>(), 200);
+}
+
+TEST(AppsEval, RefusesBadInputClearly) {
+  const std::string gt = Dir() + "/gt3.txt", unsorted = Dir() + "/unsorted.txt", few = Dir() + "/few.txt";
+  ASSERT_TRUE(WriteTum(gt, Line(1.0)).ok());
+  {
+    std::ofstream f(unsorted);
+    f << "1.0 0 0 0 0 0 0 1\n2.0 0 0 0 0 0 0 1\n1.5 0 0 0 0 0 0 1\n";
+  }
+  CmdResult r = RunCmd(kBin + " eval --gt " + gt + " --est " + unsorted, true);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, ::testing::HasSubstr("unsorted.txt:3"));
+  EXPECT_THAT(r.out, ::testing::HasSubstr("does not increase"));
+  {
+    std::ofstream f(few);
+    f << "50.0 0 0 0 0 0 0 1\n50.01 0 0 0 0 0 0 1\n";
+  }
+  r = RunCmd(kBin + " eval --gt " + gt + " --est " + few, true);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, ::testing::HasSubstr("at least 3"));
+  r = RunCmd(kBin + " eval --gt " + gt + " --est " + gt + " --align sim4", true);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, ::testing::HasSubstr("--align"));
+  r = RunCmd(kBin + " eval --gt " + gt, true);
+  EXPECT_EQ(r.code, 1);
+  r = RunCmd(kBin + " eval --gt " + gt + " --est " + Dir() + "/nope.txt", true);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, ::testing::HasSubstr("nope.txt"));
+}
+
+}  // namespace
+}  // namespace evtrack
