@@ -1,0 +1,68 @@
+#pragma once
+// DegeneracyAnalyzer: how well a tracking image constrains the 6-DoF pose,
+// evaluated BEFORE optimisation, at the initial pose T_cur_ref.
+//
+// Per map point p_ref (reference frame), p = T_cur_ref * p_ref, pixel
+// u = pi(p) with the distortion-free (rectified) camera, residual
+// r = Ibar(u) (bicubic, intensity units 0..255). Points behind the camera or
+// outside the image mask contribute nothing (zero Jacobian, as in the cost).
+//
+// Two modes:
+//  * canonical: J is d r / d xi in the CANONICAL tangent of core/geometry.h
+//    (left perturbation Exp(xi) * T_cur_ref, xi = [rho (m); phi (rad)]);
+//    lambda_canonical = lambda_min(J^T J) over ALL points, with its unit
+//    eigenvector (the least constrained direction, [rho; phi] order).
+//  * esvo: reproduces the reference (ESVO + the seed, ESVO_NOTES.md) so that
+//    published thresholds (lambda_th = 10 .. 400, 31 by default) transfer:
+//    tangent = left-composed Cayley increment plus translation, whose
+//    Jacobian at zero increment is J_c = J_canonical * diag(1,1,1, 2,2,2)
+//    (R(c) ~ I + 2[c]x), J unweighted (no robust loss), H = J^T J / 255^2,
+//    points taken in the given order in consecutive batches of
+//    `esvo_batch_size` (a trailing partial batch is dropped, as in ESVO,
+//    unless there is less than one full batch), lambda_esvo = minimum over
+//    batches of lambda_min(H_batch).
+// Eigenvalues of a 6x6 symmetric matrix via Eigen's SelfAdjointEigenSolver.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/camera.h"
+#include "core/config.h"
+#include "core/geometry.h"
+#include "representations/tracking_image.h"
+
+namespace evtrack {
+
+enum class LambdaMode { kCanonical, kEsvo };
+const char* LambdaModeName(LambdaMode m);
+bool ParseLambdaMode(const std::string& name, LambdaMode* m);  // canonical|esvo
+
+struct DegeneracyOptions {
+  int esvo_batch_size = 300;
+  void Read(YamlReader& r);
+  bool Check(std::string* why) const;
+};
+
+struct DegeneracyResult {
+  double lambda_canonical = 0.0;
+  Vector6d eigenvector_canonical = Vector6d::Zero();  // unit, [rho; phi]
+  Matrix6d H_canonical = Matrix6d::Zero();            // J^T J over all points
+  double lambda_esvo = 0.0;
+  int esvo_batches = 0;
+  int points_valid = 0;  // points that contributed (in the mask, z > 0)
+  double Lambda(LambdaMode m) const { return m == LambdaMode::kEsvo ? lambda_esvo : lambda_canonical; }
+};
+
+class DegeneracyAnalyzer {
+ public:
+  explicit DegeneracyAnalyzer(const DegeneracyOptions& options = DegeneracyOptions());
+  // cam: the rectified (distortion-free) camera of the image.
+  DegeneracyResult Analyze(const TrackingImage& image, const PinholeCamera& cam,
+                           const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref) const;
+
+ private:
+  DegeneracyOptions options_;
+};
+
+}  // namespace evtrack

@@ -1,0 +1,126 @@
+#include "solvers/gt_map.h"
+
+#include <cmath>
+
+#include "core/time.h"
+
+namespace evtrack {
+
+void GtMapOptions::Read(YamlReader& r) {
+  r.Get("event_window_s", &event_window_s);
+  r.Get("rate_hz", &rate_hz);
+  r.Get("min_points", &min_points);
+  r.Get("min_depth_m", &min_depth_m);
+  r.Get("max_depth_m", &max_depth_m);
+  r.Get("max_depth_offset_s", &max_depth_offset_s);
+  r.Finish();
+}
+
+bool GtMapOptions::Check(std::string* why) const {
+  if (!(event_window_s > 0.0 && event_window_s <= 1.0)) {
+    *why = "gt_map.event_window_s must be in (0, 1] s, got " + std::to_string(event_window_s);
+    return false;
+  }
+  if (!(rate_hz > 0.0 && rate_hz <= 1000.0)) {
+    *why = "gt_map.rate_hz must be in (0, 1000], got " + std::to_string(rate_hz);
+    return false;
+  }
+  if (min_points < 1) {
+    *why = "gt_map.min_points must be >= 1, got " + std::to_string(min_points);
+    return false;
+  }
+  if (!(min_depth_m > 0.0 && max_depth_m > min_depth_m)) {
+    *why = "gt_map: need 0 < min_depth_m < max_depth_m";
+    return false;
+  }
+  if (!(max_depth_offset_s >= 0.0)) {
+    *why = "gt_map.max_depth_offset_s must be >= 0";
+    return false;
+  }
+  return true;
+}
+
+YAML::Node GtMapOptions::ToYaml() const {
+  YAML::Node n;
+  n["event_window_s"] = event_window_s;
+  n["rate_hz"] = rate_hz;
+  n["min_points"] = min_points;
+  n["min_depth_m"] = min_depth_m;
+  n["max_depth_m"] = max_depth_m;
+  n["max_depth_offset_s"] = max_depth_offset_s;
+  return n;
+}
+
+GtMapBuilder::GtMapBuilder(const GtMapOptions& options, const StereoRig& rig, const Trajectory* groundtruth,
+                           DepthSource* depth)
+    : options_(options), rig_(rig), gt_(groundtruth), depth_(depth) {
+  if (!rig_.events_rectified) lut_ = rig_.RectificationLut(CameraSide::kLeft);
+}
+
+Status GtMapBuilder::Refresh(int64_t t_ns, const EventStream& recent_left, SemiDenseMap* map,
+                             GtMapRefresh* info) {
+  *info = GtMapRefresh();
+  if (!gt_ || gt_->empty()) return Status::Error("--map gt needs ground-truth poses, the sequence has none");
+  if (!depth_ || depth_->size() == 0) return Status::Error("--map gt needs ground-truth depth, the sequence has none");
+  const PinholeCamera& cam = rig_.rectified;
+  const int W = cam.width, H = cam.height;
+  const size_t di = depth_->Nearest(t_ns);
+  const int64_t t_depth = depth_->t_ns(di);
+  if (std::llabs(t_depth - t_ns) > SecToNs(options_.max_depth_offset_s)) {
+    info->why_kept = "no depth frame within " + std::to_string(options_.max_depth_offset_s) + " s";
+    return Status::Ok();
+  }
+  SE3 T_world_raw;
+  if (!gt_->Interpolate(t_depth, &T_world_raw)) {
+    info->why_kept = "depth stamp outside the ground truth";
+    return Status::Ok();
+  }
+  EVTRACK_RETURN_IF_ERROR(depth_->Read(di, &depth_buf_));
+  if (depth_buf_.size() != static_cast<size_t>(W) * H)
+    return Status::Error("depth frame " + std::to_string(di) + " has " + std::to_string(depth_buf_.size()) +
+                         " values, expected " + std::to_string(W) + "x" + std::to_string(H));
+  // Pixels with events in the window.
+  hit_.assign(static_cast<size_t>(W) * H, 0);
+  const int64_t t0 = t_ns - SecToNs(options_.event_window_s);
+  const EventView ev = recent_left.SliceTime(t0, t_ns + 1);
+  const int raw_w = rig_.left.width, raw_h = rig_.left.height;
+  for (size_t i = 0; i < ev.size; ++i) {
+    int x = ev.x[i], y = ev.y[i];
+    if (!lut_.empty()) {
+      if (x >= raw_w || y >= raw_h) continue;
+      const Eigen::Vector2f& r = lut_[static_cast<size_t>(y) * raw_w + x];
+      if (!std::isfinite(r.x()) || !std::isfinite(r.y())) continue;
+      x = static_cast<int>(std::lround(r.x()));
+      y = static_cast<int>(std::lround(r.y()));
+    }
+    if (x < 0 || y < 0 || x >= W || y >= H) continue;
+    hit_[static_cast<size_t>(y) * W + x] = 1;
+  }
+  const SE3 T_world_rect = T_world_raw * rig_.T_rect_raw_left().inverse();
+  std::vector<MapPoint> pts;
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      const size_t k = static_cast<size_t>(y) * W + x;
+      if (!hit_[k]) continue;
+      const double z = depth_buf_[k];
+      if (!(z >= options_.min_depth_m && z <= options_.max_depth_m)) continue;
+      MapPoint mp;
+      mp.p_world = T_world_rect * cam.BackProject(Eigen::Vector2d(x, y), z);
+      mp.inv_depth = 1.0 / z;
+      mp.inv_depth_var = 0.0;
+      pts.push_back(mp);
+    }
+  }
+  info->candidates = static_cast<int>(pts.size());
+  if (info->candidates < options_.min_points) {
+    info->why_kept = std::to_string(info->candidates) + " points < min_points " + std::to_string(options_.min_points);
+    return Status::Ok();
+  }
+  map->points = std::move(pts);
+  map->T_world_ref = T_world_rect;
+  map->t_ns = t_depth;
+  info->replaced = true;
+  return Status::Ok();
+}
+
+}  // namespace evtrack

@@ -1,0 +1,69 @@
+#pragma once
+// Ground-truth local map (`--map gt`): the tracker is judged against a
+// perfect semi-dense map built from ground-truth depth.
+//
+// At a refresh time t: the rectified left pixels that received at least one
+// left event in [t - event_window_s, t], with valid depth (0 < z within
+// [min_depth_m, max_depth_m]) in the depth frame nearest to t (at most
+// max_depth_offset_s away), are back-projected with the rectified camera at
+// that depth and placed in the WORLD frame with the ground-truth pose at the
+// depth frame's stamp (T_world_rect = T_world_rawleft * T_rect_raw^-1). Pixels
+// are visited in row-major order, so the map is deterministic. A refresh that
+// gives fewer than `min_points` points keeps the previous map (as the
+// reference does when its mapper has too few points).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/camera.h"
+#include "core/config.h"
+#include "core/events.h"
+#include "core/io/sequence.h"
+#include "core/map.h"
+#include "core/trajectory.h"
+
+namespace evtrack {
+
+struct GtMapOptions {
+  double event_window_s = 0.02;
+  double rate_hz = 20.0;           // mapping rate
+  int min_points = 500;
+  double min_depth_m = 0.05;
+  double max_depth_m = 1000.0;
+  double max_depth_offset_s = 0.03;  // depth frame must lie this close to t
+  void Read(YamlReader& r);
+  bool Check(std::string* why) const;
+  YAML::Node ToYaml() const;
+};
+
+struct GtMapRefresh {
+  bool replaced = false;  // false: previous map kept
+  int candidates = 0;     // points the refresh produced
+  std::string why_kept;   // reason the previous map was kept
+};
+
+class GtMapBuilder {
+ public:
+  // `groundtruth` (T_world_rawleft) and `depth` must outlive the builder.
+  GtMapBuilder(const GtMapOptions& options, const StereoRig& rig, const Trajectory* groundtruth,
+               DepthSource* depth);
+  // recent_left: raw left events covering at least [t - window, t] (older
+  // or newer events are ignored). Replaces *map unless too few points.
+  Status Refresh(int64_t t_ns, const EventStream& recent_left, SemiDenseMap* map, GtMapRefresh* info);
+
+  const GtMapOptions& options() const { return options_; }
+
+ private:
+  GtMapOptions options_;
+  const StereoRig& rig_;
+  const Trajectory* gt_;
+  DepthSource* depth_;
+  std::vector<Eigen::Vector2f> lut_;  // raw left pixel -> rectified (empty if events are rectified)
+  std::vector<float> depth_buf_;
+  std::vector<uint8_t> hit_;
+};
+
+}  // namespace evtrack

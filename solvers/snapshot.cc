@@ -1,0 +1,58 @@
+#include "solvers/snapshot.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgcodecs.hpp>
+
+namespace evtrack {
+
+std::vector<uint8_t> RenderMapOverlay(const TrackingImage& image, const PinholeCamera& cam,
+                                      const SemiDenseMap& map, const SE3& T_world_cam) {
+  const int W = image.width(), H = image.height();
+  std::vector<uint8_t> bgr(static_cast<size_t>(W) * H * 3);
+  for (int i = 0; i < W * H; ++i) {
+    const float v = std::min(255.0f, std::max(0.0f, image.values()[i]));
+    const uint8_t g = static_cast<uint8_t>(std::lround(v));
+    bgr[3 * i] = bgr[3 * i + 1] = bgr[3 * i + 2] = g;
+  }
+  const SE3 T_cam_world = T_world_cam.inverse();
+  for (const MapPoint& mp : map.points) {
+    const Eigen::Vector3d p = T_cam_world * mp.p_world;
+    if (!(p.z() > 1e-3)) continue;
+    const int x = static_cast<int>(std::lround(cam.fx * p.x() / p.z() + cam.cx));
+    const int y = static_cast<int>(std::lround(cam.fy * p.y() / p.z() + cam.cy));
+    if (x < 0 || y < 0 || x >= W || y >= H) continue;
+    uint8_t* px = &bgr[3 * (static_cast<size_t>(y) * W + x)];
+    px[0] = 0;
+    px[1] = 0;
+    px[2] = 255;
+  }
+  return bgr;
+}
+
+namespace {
+Status WritePng(const std::vector<uint8_t>& bgr, int W, int H, const std::string& path) {
+  cv::Mat m(H, W, CV_8UC3, const_cast<uint8_t*>(bgr.data()));
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, m);
+  } catch (const cv::Exception& e) {
+    return Status::Error(path + ": cannot write PNG: " + e.what());
+  }
+  if (!ok) return Status::Error(path + ": cannot write PNG");
+  return Status::Ok();
+}
+}  // namespace
+
+Status WriteSnapshot(const SnapshotData& s, const std::string& prefix) {
+  if (s.ts)
+    EVTRACK_RETURN_IF_ERROR(WritePng(RenderMapOverlay(*s.ts, *s.cam, *s.map, s.T_world_cam), s.ts->width(),
+                                     s.ts->height(), prefix + "_ts.png"));
+  if (s.em)
+    EVTRACK_RETURN_IF_ERROR(WritePng(RenderMapOverlay(*s.em, *s.cam, *s.map, s.T_world_cam), s.em->width(),
+                                     s.em->height(), prefix + "_em.png"));
+  return WritePly(*s.map, prefix + "_map.ply");
+}
+
+}  // namespace evtrack

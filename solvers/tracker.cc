@@ -1,0 +1,258 @@
+#include "solvers/tracker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
+#include "costs/alignment_cost.h"
+#include "costs/robust_loss.h"
+
+namespace evtrack {
+
+namespace {
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+bool Project(const PinholeCamera& cam, const Eigen::Vector3d& p, double* u, double* v) {
+  if (!(p.z() > kMinDepth)) return false;
+  *u = cam.fx * p.x() / p.z() + cam.cx;
+  *v = cam.fy * p.y() / p.z() + cam.cy;
+  return true;
+}
+}  // namespace
+
+uint64_t MixSeed(uint64_t seed, uint64_t stream) {
+  uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (stream + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+void TrackerOptions::Read(YamlReader& r) {
+  r.Get("parameterization", &parameterization);
+  r.Get("loss", &loss);
+  r.Get("loss_scale", &loss_scale);
+  r.Get("max_points", &max_points);
+  r.Get("max_iterations", &max_iterations);
+  r.Get("points_per_block", &points_per_block);
+  r.Get("autodiff", &autodiff);
+  r.Get("linear_solver", &linear_solver);
+  r.Get("function_tolerance", &function_tolerance);
+  r.Get("parameter_tolerance", &parameter_tolerance);
+  r.Get("min_valid_points", &min_valid_points);
+  r.Get("max_jump_m", &max_jump_m);
+  r.Get("max_jump_deg", &max_jump_deg);
+  r.Get("inlier_residual", &inlier_residual);
+  r.Get("min_inlier_fraction", &min_inlier_fraction);
+  r.Get("motion_model", &motion_model);
+  r.Finish();
+  std::string why;
+  if (!Check(&why)) throw Error(r.file() + ": " + why);
+}
+
+bool TrackerOptions::Check(std::string* why) const {
+  const std::vector<std::string> params = PoseParameterizationNames();
+  if (std::find(params.begin(), params.end(), parameterization) == params.end()) {
+    std::string known;
+    for (const std::string& p : params) known += (known.empty() ? "" : "|") + p;
+    *why = "key 'tracker.parameterization': unknown '" + parameterization + "' (known: " + known + ")";
+    return false;
+  }
+  std::string loss_why;
+  if (!CheckLoss(loss, loss_scale, &loss_why)) {
+    *why = "key 'tracker.loss' / 'tracker.loss_scale': " + loss_why;
+    return false;
+  }
+  auto fail = [why](const std::string& key, const std::string& msg) {
+    *why = "key 'tracker." + key + "' " + msg;
+    return false;
+  };
+  if (max_points < 6) return fail("max_points", "must be >= 6, got " + std::to_string(max_points));
+  if (max_iterations < 1) return fail("max_iterations", "must be >= 1, got " + std::to_string(max_iterations));
+  if (points_per_block < 1) return fail("points_per_block", "must be >= 1");
+  if (linear_solver != "dense_normal_cholesky" && linear_solver != "dense_qr")
+    return fail("linear_solver", "must be dense_normal_cholesky or dense_qr, got '" + linear_solver + "'");
+  if (!(function_tolerance >= 0.0)) return fail("function_tolerance", "must be >= 0");
+  if (!(parameter_tolerance >= 0.0)) return fail("parameter_tolerance", "must be >= 0");
+  if (min_valid_points < 6) return fail("min_valid_points", "must be >= 6 (six unknowns)");
+  if (!(max_jump_m > 0.0)) return fail("max_jump_m", "must be > 0");
+  if (!(max_jump_deg > 0.0 && max_jump_deg <= 180.0)) return fail("max_jump_deg", "must be in (0, 180]");
+  if (!(inlier_residual > 0.0)) return fail("inlier_residual", "must be > 0");
+  if (!(min_inlier_fraction >= 0.0 && min_inlier_fraction <= 1.0))
+    return fail("min_inlier_fraction", "must be in [0, 1]");
+  if (motion_model != "none" && motion_model != "constant_velocity")
+    return fail("motion_model", "must be none or constant_velocity, got '" + motion_model + "'");
+  return true;
+}
+
+YAML::Node TrackerOptions::ToYaml() const {
+  YAML::Node n;
+  n["parameterization"] = parameterization;
+  n["loss"] = loss;
+  n["loss_scale"] = loss_scale;
+  n["max_points"] = max_points;
+  n["max_iterations"] = max_iterations;
+  n["points_per_block"] = points_per_block;
+  n["autodiff"] = autodiff;
+  n["linear_solver"] = linear_solver;
+  n["function_tolerance"] = function_tolerance;
+  n["parameter_tolerance"] = parameter_tolerance;
+  n["min_valid_points"] = min_valid_points;
+  n["max_jump_m"] = max_jump_m;
+  n["max_jump_deg"] = max_jump_deg;
+  n["inlier_residual"] = inlier_residual;
+  n["min_inlier_fraction"] = min_inlier_fraction;
+  n["motion_model"] = motion_model;
+  return n;
+}
+
+Tracker::Tracker(const TrackerOptions& options) : options_(options) {
+  std::string why;
+  if (!options_.Check(&why)) throw Error("tracker options: " + why);
+  param_ = CreatePoseParameterization(options_.parameterization);
+  loss_ = CreateLoss(options_.loss, options_.loss_scale);
+}
+
+Tracker::~Tracker() = default;
+
+void CountValidInliers(const TrackingImage& image, const PinholeCamera& cam,
+                       const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref,
+                       double inlier_residual, int* valid, int* inliers) {
+  *valid = 0;
+  *inliers = 0;
+  const Eigen::Matrix3d R = T_cur_ref.rotation();
+  const Eigen::Vector3d& t = T_cur_ref.translation();
+  for (const Eigen::Vector3d& p_ref : points_ref) {
+    double u, v;
+    if (!Project(cam, R * p_ref + t, &u, &v) || !image.IsValid(u, v)) continue;
+    ++*valid;
+    double r;
+    image.Sample(u, v, &r, nullptr, nullptr);
+    if (std::abs(std::min(r, kBlankResidual)) <= inlier_residual) ++*inliers;
+  }
+}
+
+int Tracker::SelectPoints(const SemiDenseMap& map, const SE3& T_world_cam_init, const PinholeCamera& cam,
+                          const TrackingImage& image, uint64_t seed, std::vector<Eigen::Vector3d>* points_ref,
+                          SE3* T_cur_ref_init) const {
+  const SE3 T_ref_world = map.T_world_ref.inverse();
+  *T_cur_ref_init = T_world_cam_init.inverse() * map.T_world_ref;
+  const SE3 T_cur_world = T_world_cam_init.inverse();
+  const Eigen::Matrix3d R = T_cur_world.rotation();
+  const Eigen::Vector3d t = T_cur_world.translation();
+  std::vector<uint32_t> candidates;
+  candidates.reserve(map.points.size());
+  for (size_t i = 0; i < map.points.size(); ++i) {
+    double u, v;
+    if (Project(cam, R * map.points[i].p_world + t, &u, &v) && image.IsValid(u, v))
+      candidates.push_back(static_cast<uint32_t>(i));
+  }
+  const size_t n = candidates.size();
+  const size_t m = std::min<size_t>(n, static_cast<size_t>(options_.max_points));
+  std::mt19937_64 rng(MixSeed(seed, 0));
+  for (size_t i = 0; i < m && m < n; ++i) {
+    // Uniform in [i, n): 128-bit multiply (Lemire), no modulo bias worth noting.
+    const uint64_t span = n - i;
+    const size_t j = i + static_cast<size_t>((static_cast<unsigned __int128>(rng()) * span) >> 64);
+    std::swap(candidates[i], candidates[j]);
+  }
+  points_ref->resize(m);
+  const Eigen::Matrix3d Rr = T_ref_world.rotation();
+  const Eigen::Vector3d tr = T_ref_world.translation();
+  for (size_t i = 0; i < m; ++i) (*points_ref)[i] = Rr * map.points[candidates[i]].p_world + tr;
+  return static_cast<int>(n);
+}
+
+TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
+                           const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref_init) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  TrackResult res;
+  res.T_cur_ref = T_cur_ref_init;
+  FrameRecord& rec = res.record;
+  rec.t_ns = image.t_ns();
+  rec.points_sampled = static_cast<int>(points_ref.size());
+  rec.termination = "not_solved";
+  auto lose = [&](const std::string& why) {
+    res.ok = false;
+    res.lost_reason = why;
+    res.T_cur_ref = T_cur_ref_init;
+    rec.lost = true;
+    rec.lost_reason = why;
+    rec.solve_ms = MsSince(t0);
+    return res;
+  };
+  if (rec.points_sampled < options_.min_valid_points)
+    return lose("too few valid points (" + std::to_string(rec.points_sampled) + " < " +
+                std::to_string(options_.min_valid_points) + ")");
+
+  std::vector<double> x(param_->ambient_size());
+  param_->FromPose(T_cur_ref_init, x.data());
+  ceres::Problem problem(AlignmentProblemOptions());
+  AlignmentCostOptions cost_options;
+  cost_options.points_per_block = options_.points_per_block;
+  cost_options.autodiff = options_.autodiff;
+  AddAlignmentResiduals(image, cam, points_ref, *param_, loss_.get(), cost_options, x.data(), &problem);
+
+  ceres::Solver::Options so = AlignmentSolverOptions(options_.max_iterations);
+  so.linear_solver_type =
+      options_.linear_solver == "dense_qr" ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;
+  so.function_tolerance = options_.function_tolerance;
+  so.parameter_tolerance = options_.parameter_tolerance;
+  so.gradient_tolerance = 1e-12;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  rec.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
+  rec.cost_initial = summary.initial_cost;
+  rec.cost_final = summary.final_cost;
+  rec.termination = ceres::TerminationTypeToString(summary.termination_type);
+
+  if (summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE)
+    return lose("solver failure: " + summary.message);
+  const SE3 T = param_->ToPose(x.data());
+  const bool finite = T.translation().allFinite() && T.quaternion().coeffs().allFinite() &&
+                      std::isfinite(summary.final_cost);
+  if (!finite) return lose("non-finite solution");
+  const SE3 delta = T * T_cur_ref_init.inverse();
+  const double jump_m = delta.translation().norm();
+  const double jump_deg = RotationAngle(delta.rotation()) * 180.0 / M_PI;
+  if (jump_m > options_.max_jump_m || jump_deg > options_.max_jump_deg) {
+    char buf[160];
+    std::snprintf(buf, sizeof(buf), "implausible jump (%.3f m, %.2f deg > %.3f m, %.2f deg)", jump_m, jump_deg,
+                  options_.max_jump_m, options_.max_jump_deg);
+    return lose(buf);
+  }
+  CountValidInliers(image, cam, points_ref, T, options_.inlier_residual, &rec.points_valid, &rec.points_inlier);
+  if (rec.points_valid < options_.min_valid_points)
+    return lose("too few valid points at the solution (" + std::to_string(rec.points_valid) + " < " +
+                std::to_string(options_.min_valid_points) + ")");
+  if (rec.points_inlier < options_.min_inlier_fraction * rec.points_sampled) {
+    char buf[160];
+    std::snprintf(buf, sizeof(buf), "too few inliers at the solution (%d of %d < %.3g)", rec.points_inlier,
+                  rec.points_sampled, options_.min_inlier_fraction);
+    return lose(buf);
+  }
+  res.ok = true;
+  res.T_cur_ref = T;
+  rec.solve_ms = MsSince(t0);
+  return res;
+}
+
+TrackResult Tracker::Track(const TrackingImage& image, const SemiDenseMap& map, const SE3& T_world_cam_init,
+                           const PinholeCamera& cam, uint64_t seed, SE3* T_world_cam) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Eigen::Vector3d> pts;
+  SE3 T_cur_ref_init;
+  SelectPoints(map, T_world_cam_init, cam, image, seed, &pts, &T_cur_ref_init);
+  const double select_ms = MsSince(t0);
+  TrackResult r = Solve(image, cam, pts, T_cur_ref_init);
+  r.record.solve_ms += select_ms;
+  r.record.points_map = static_cast<int>(map.size());
+  *T_world_cam = map.T_world_ref * r.T_cur_ref.inverse();
+  return r;
+}
+
+}  // namespace evtrack

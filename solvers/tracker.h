@@ -1,0 +1,108 @@
+#pragma once
+// Tracker: per-frame 3D-2D alignment of a semi-dense map onto a negative
+// tracking image (TS or EM), on a chosen pose manifold with a robust loss.
+//
+// Frames: the map's points are in the WORLD frame; the problem is solved for
+// T_cur_ref where ref = the map's reference frame (map.T_world_ref, the
+// rectified left camera the map was built in) and cur = the rectified left
+// camera at the frame; T_world_cam = T_world_ref * T_cur_ref^-1.
+//
+// Per frame: the map points that project inside the image mask at the
+// initial pose (z > kMinDepth) are the candidates; up to max_points of them
+// are drawn at random (partial Fisher-Yates with a splitmix64/mt19937_64
+// stream seeded by `seed`: same seed, same sample). Residuals and Jacobians
+// are costs/alignment_cost.h's; Ceres Levenberg-Marquardt with an explicit
+// dense linear solver, at most max_iterations iterations.
+//
+// Failure (reported, never a silently wrong pose): fewer than
+// min_valid_points candidates, or valid points at the solution; fewer than
+// min_inlier_fraction of the sampled points are inliers at the solution
+// (nothing in the image matches the map); a Ceres failure or a non-finite
+// result; a jump from the initial guess larger than max_jump_m / max_jump_deg. Then TrackResult::ok = false, lost_reason says
+// why and T_cur_ref is the initial guess.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ceres/loss_function.h>
+
+#include "core/camera.h"
+#include "core/config.h"
+#include "core/geometry.h"
+#include "core/map.h"
+#include "costs/pose_parameterization.h"
+#include "representations/tracking_image.h"
+#include "solvers/frame_record.h"
+
+namespace evtrack {
+
+struct TrackerOptions {
+  std::string parameterization = "cayley";  // se3 | so3xr3 | euler | cayley
+  std::string loss = "huber";               // none | huber | cauchy | tukey | softl1 | arctan
+  double loss_scale = 50.0;                 // intensity units
+  int max_points = 2000;                    // M
+  int max_iterations = 10;                  // K
+  int points_per_block = 50;
+  bool autodiff = false;
+  std::string linear_solver = "dense_normal_cholesky";  // | dense_qr
+  double function_tolerance = 1e-4;         // Ceres relative cost decrease
+  double parameter_tolerance = 1e-6;        // Ceres relative step
+  int min_valid_points = 100;
+  double max_jump_m = 0.1;                  // per frame, from the initial guess
+  double max_jump_deg = 10.0;
+  double inlier_residual = 200.0;           // r <= this at the solution = inlier (on event evidence; blank = 255)
+  double min_inlier_fraction = 0.05;        // of the sampled points, at the solution
+  std::string motion_model = "none";        // none | constant_velocity (initial guess)
+
+  void Read(YamlReader& r);  // reads the keys above, then r.Finish()
+  bool Check(std::string* why) const;
+  YAML::Node ToYaml() const;
+};
+
+struct TrackResult {
+  bool ok = false;
+  std::string lost_reason;
+  SE3 T_cur_ref;             // solution (initial guess if !ok)
+  FrameRecord record;        // iterations, costs, point counts, solve_ms, termination, lost
+};
+
+class Tracker {
+ public:
+  // Throws Error if options fail Check().
+  explicit Tracker(const TrackerOptions& options);
+  ~Tracker();
+  const TrackerOptions& options() const { return options_; }
+  const PoseParameterization& parameterization() const { return *param_; }
+
+  // Candidates and sample (see above), in the map's reference frame, and
+  // T_cur_ref of the initial guess. Returns the number of candidates.
+  int SelectPoints(const SemiDenseMap& map, const SE3& T_world_cam_init, const PinholeCamera& cam,
+                   const TrackingImage& image, uint64_t seed, std::vector<Eigen::Vector3d>* points_ref,
+                   SE3* T_cur_ref_init) const;
+
+  // Solves on the given (already sampled, valid at the initial pose) points.
+  TrackResult Solve(const TrackingImage& image, const PinholeCamera& cam,
+                    const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref_init) const;
+
+  // SelectPoints + Solve. *T_world_cam is the tracked pose (initial guess if lost).
+  TrackResult Track(const TrackingImage& image, const SemiDenseMap& map, const SE3& T_world_cam_init,
+                    const PinholeCamera& cam, uint64_t seed, SE3* T_world_cam) const;
+
+ private:
+  TrackerOptions options_;
+  std::unique_ptr<PoseParameterization> param_;
+  std::unique_ptr<ceres::LossFunction> loss_;
+};
+
+// Counts points valid (inside the mask, z > kMinDepth) and inliers
+// (valid and residual <= inlier_residual) at T_cur_ref.
+void CountValidInliers(const TrackingImage& image, const PinholeCamera& cam,
+                       const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref,
+                       double inlier_residual, int* valid, int* inliers);
+
+// Deterministic 64-bit mixing of a seed and a stream index (splitmix64).
+uint64_t MixSeed(uint64_t seed, uint64_t stream);
+
+}  // namespace evtrack

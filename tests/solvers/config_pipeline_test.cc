@@ -1,0 +1,106 @@
+#include "solvers/tracker_config.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "solvers/frame_record.h"
+
+namespace evtrack {
+namespace {
+
+const std::string kDir = std::string(EVTRACK_SOURCE_DIR) + "/configs/trackers/";
+
+TEST(TrackerConfig, TheSixVariantsLoadAndSaySoExplicitly) {
+  struct V {
+    const char* file;
+    const char* policy;
+    int em_events;
+  };
+  const StereoRig rig = StereoRig::Rectified(346, 260, 200, 173, 130, 0.15);
+  for (const V& v : {V{"ts", "ts", 4000}, V{"em2000", "em", 2000}, V{"em3000", "em", 3000},
+                     V{"em4000", "em", 4000}, V{"em5000", "em", 5000}, V{"tsem4000", "tsem", 4000}}) {
+    const TrackerConfig c = TrackerConfig::FromFile(kDir + v.file + ".yaml");
+    EXPECT_EQ(c.name, v.file);
+    EXPECT_EQ(c.policy_name, v.policy);
+    EXPECT_EQ(c.em_node["num_events"].as<int>(), v.em_events) << v.file;
+    EXPECT_EQ(c.tracker.max_points, 2000);
+    EXPECT_EQ(c.tracker.max_iterations, 10);
+    EXPECT_EQ(c.tracker.loss, "huber");
+    EXPECT_EQ(c.tracker.loss_scale, 50.0);
+    EXPECT_EQ(c.pipeline.tracking_rate_hz, 100.0);
+    EXPECT_EQ(c.gt_map.rate_hz, 20.0);
+    EXPECT_EQ(c.ts_node["decay_s"].as<double>(), 0.03);
+    // Every key of every block is explicit in the file.
+    const YAML::Node eff = c.ToYaml();
+    const YAML::Node file = YAML::LoadFile(kDir + v.file + ".yaml");
+    for (const char* block : {"tracker", "degeneracy", "pipeline", "gt_map"})
+      for (const auto& kv : eff[block])
+        EXPECT_TRUE(file[block][kv.first.as<std::string>()].IsDefined())
+            << v.file << ": " << block << "." << kv.first.as<std::string>() << " not explicit";
+    for (const auto& kv : eff["policy"])
+      EXPECT_TRUE(file["policy"][kv.first.as<std::string>()].IsDefined()) << v.file;
+    EXPECT_NO_THROW(c.ValidateRepresentations(rig)) << v.file;
+    auto p = c.CreatePolicy();
+    EXPECT_EQ(p->name(), v.policy);
+    EXPECT_EQ(p->lambda_mode(), LambdaMode::kEsvo);
+  }
+  const TrackerConfig t = TrackerConfig::FromFile(kDir + "tsem4000.yaml");
+  auto p = t.CreatePolicy();
+  EXPECT_EQ(dynamic_cast<TsEmThresholdPolicy*>(p.get())->lambda_threshold(), 31.0);
+}
+
+TEST(TrackerConfig, UnknownKeysAndBadValuesNameFileAndKey) {
+  struct Case {
+    const char* yaml;
+    const char* key;
+  };
+  for (const Case& c : {Case{"tracker:\n  max_iteration: 3\n", "tracker.max_iteration"},
+                        Case{"trackr:\n  max_iterations: 3\n", "trackr"},
+                        Case{"tracker:\n  max_points: -5\n", "tracker.max_points"},
+                        Case{"policy:\n  name: tsem\n  lambda_treshold: 3\n", "policy.lambda_treshold"},
+                        Case{"policy:\n  name: hybrid\n", "policy.name"},
+                        Case{"gt_map:\n  min_points: 0\n", "gt_map.min_points"},
+                        Case{"pipeline:\n  tracking_rate_hz: -100\n", "pipeline.tracking_rate_hz"},
+                        Case{"representations:\n  tss: {}\n", "representations.tss"}}) {
+    try {
+      TrackerConfig::FromString(c.yaml, "my_tracker.yaml");
+      ADD_FAILURE() << "accepted: " << c.yaml;
+    } catch (const Error& e) {
+      const std::string w = e.what();
+      EXPECT_NE(w.find("my_tracker.yaml"), std::string::npos) << w;
+      EXPECT_NE(w.find(c.key), std::string::npos) << "expected key " << c.key << " in: " << w;
+    }
+  }
+  // Representation blocks are checked against a rig, keys named in full.
+  const TrackerConfig c = TrackerConfig::FromString("representations:\n  em:\n    num_event: 10\n", "my_tracker.yaml");
+  try {
+    c.ValidateRepresentations(StereoRig::Rectified(346, 260, 200, 173, 130, 0.15));
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("representations.em.num_event"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FrameRecord, CsvHasOneColumnPerFieldAndAHeader) {
+  std::ostringstream s;
+  WriteFrameCsvHeader(s);
+  FrameRecord r;
+  r.t_ns = 1500000001;
+  r.representation = "em";
+  r.lambda = 12.5;
+  r.lost = true;
+  r.lost_reason = "too few, really";
+  WriteFrameCsvRow(r, s);
+  std::istringstream in(s.str());
+  std::string h, row;
+  std::getline(in, h);
+  std::getline(in, row);
+  EXPECT_EQ(std::count(h.begin(), h.end(), ','), 19);
+  EXPECT_EQ(std::count(row.begin(), row.end(), ','), 19);
+  EXPECT_EQ(row.substr(0, 15), "1.500000001,em,");
+  EXPECT_NE(row.find("too few; really"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace evtrack

@@ -1,0 +1,117 @@
+#include "solvers/gt_map.h"
+
+#include <gtest/gtest.h>
+
+#include "core/time.h"
+#include "tests/solvers/synthetic_scene.h"
+
+namespace evtrack {
+namespace {
+
+// Depth frames of a fronto-parallel plane at z = 2 m, every 50 ms.
+class PlaneDepth : public DepthSource {
+ public:
+  PlaneDepth(int w, int h) : w_(w), h_(h) {}
+  size_t size() const override { return 20; }
+  int64_t t_ns(size_t i) const override { return static_cast<int64_t>(i) * 50 * kNsPerMs; }
+  Status Read(size_t, std::vector<float>* d) override {
+    d->assign(static_cast<size_t>(w_) * h_, 2.0f);
+    for (int x = 0; x < w_; ++x) (*d)[x] = 0.0f;  // row 0: no surface
+    return Status::Ok();
+  }
+
+ private:
+  int w_, h_;
+};
+
+Trajectory Straight() {
+  Trajectory t;
+  for (int i = 0; i <= 100; ++i)
+    t.Append(i * 10 * kNsPerMs, SE3(ExpSO3(Eigen::Vector3d(0, 0.001 * i, 0)), Eigen::Vector3d(0.01 * i, 0, 0)));
+  return t;
+}
+
+TEST(GtMap, BackProjectsEventPixelsWithGroundTruthDepthAndPose) {
+  const StereoRig rig = test_scene::Rig();
+  PlaneDepth depth(rig.rectified.width, rig.rectified.height);
+  const Trajectory gt = Straight();
+  GtMapBuilder b(GtMapOptions(), rig, &gt, &depth);
+  EventStream ev;
+  const int64_t t = 200 * kNsPerMs;  // depth frame 4
+  // 600 distinct pixels inside the window, one duplicate, one too old, one in row 0.
+  for (int i = 0; i < 600; ++i) ev.Append(static_cast<uint16_t>(10 + i % 300), static_cast<uint16_t>(20 + i / 300),
+                                          t - 15 * kNsPerMs + i, 1);
+  ev.Append(10, 20, t - 1000, 0);
+  ev.SortByTime();
+  EventStream all;
+  all.Append(static_cast<uint16_t>(5), static_cast<uint16_t>(5), t - 25 * kNsPerMs, 1);  // outside 20 ms
+  all.Append(ev.All());
+  all.Append(7, 0, t, 1);  // row 0: depth 0
+  SemiDenseMap map;
+  GtMapRefresh info;
+  ASSERT_TRUE(b.Refresh(t, all, &map, &info).ok());
+  ASSERT_TRUE(info.replaced) << info.why_kept;
+  EXPECT_EQ(map.size(), 600u);
+  EXPECT_EQ(map.t_ns, t);
+  SE3 T_world_cam;
+  ASSERT_TRUE(gt.Interpolate(t, &T_world_cam));
+  EXPECT_LT((map.T_world_ref.translation() - T_world_cam.translation()).norm(), 1e-12);
+  // Each point reprojects onto its pixel at depth 2 m.
+  const SE3 T_cam_world = T_world_cam.inverse();
+  const Eigen::Vector3d p = T_cam_world * map.points[0].p_world;
+  EXPECT_NEAR(p.z(), 2.0, 1e-9);
+  const Eigen::Vector2d px = rig.rectified.Project(p);
+  EXPECT_NEAR(px.x(), 10.0, 1e-9);
+  EXPECT_NEAR(px.y(), 20.0, 1e-9);
+  EXPECT_NEAR(map.points[0].inv_depth, 0.5, 1e-12);
+  for (const MapPoint& mp : map.points) EXPECT_NEAR((T_cam_world * mp.p_world).z(), 2.0, 1e-9);
+}
+
+TEST(GtMap, TooFewPointsKeepsThePreviousMap) {
+  const StereoRig rig = test_scene::Rig();
+  PlaneDepth depth(rig.rectified.width, rig.rectified.height);
+  const Trajectory gt = Straight();
+  GtMapBuilder b(GtMapOptions(), rig, &gt, &depth);
+  SemiDenseMap map;
+  map.points.resize(1234);
+  map.t_ns = 7;
+  EventStream ev;
+  const int64_t t = 300 * kNsPerMs;
+  for (int i = 0; i < 499; ++i) ev.Append(static_cast<uint16_t>(i % 300), static_cast<uint16_t>(50 + i / 300), t - 100 + i / 10, 1);
+  GtMapRefresh info;
+  ASSERT_TRUE(b.Refresh(t, ev, &map, &info).ok());
+  EXPECT_FALSE(info.replaced);
+  EXPECT_EQ(info.candidates, 499);
+  EXPECT_EQ(map.size(), 1234u);
+  EXPECT_EQ(map.t_ns, 7);
+  EXPECT_NE(info.why_kept.find("min_points"), std::string::npos);
+  // No depth frame near the time: kept as well.
+  ASSERT_TRUE(b.Refresh(5 * kNsPerSec, ev, &map, &info).ok());
+  EXPECT_FALSE(info.replaced);
+}
+
+TEST(GtMap, MissingGroundTruthIsAnError) {
+  const StereoRig rig = test_scene::Rig();
+  PlaneDepth depth(rig.rectified.width, rig.rectified.height);
+  GtMapBuilder b(GtMapOptions(), rig, nullptr, &depth);
+  SemiDenseMap map;
+  GtMapRefresh info;
+  EXPECT_FALSE(b.Refresh(0, EventStream(), &map, &info).ok());
+}
+
+TEST(GtMap, OptionsReadAndCheck) {
+  GtMapOptions o;
+  YamlReader r = YamlReader::FromString("event_window_s: 0.03\nmin_points: 800\n", "g.yaml");
+  o.Read(r);
+  EXPECT_EQ(o.event_window_s, 0.03);
+  EXPECT_EQ(o.min_points, 800);
+  std::string why;
+  EXPECT_TRUE(o.Check(&why));
+  o.event_window_s = 0;
+  EXPECT_FALSE(o.Check(&why));
+  YamlReader bad = YamlReader::FromString("window: 1\n", "g.yaml");
+  EXPECT_THROW(GtMapOptions().Read(bad), Error);
+}
+
+}  // namespace
+}  // namespace evtrack
