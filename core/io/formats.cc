@@ -1,7 +1,9 @@
 // The list of sequence formats, in detection order. Each format module adds
 // one Register...() call here (declared in its own header).
 #include "core/io/builtin.h"
+#include "core/io/ecd.h"
 #include "core/io/evtrack_format.h"
+#include "core/io/rosbag_sequence.h"
 #include "core/io/sequence.h"
 
 namespace evtrack {
@@ -9,6 +11,8 @@ namespace evtrack {
 void RegisterAllSequenceFormats() {
   RegisterBuiltinSequenceFormat();  // built-in names first
   RegisterSequenceFolderFormat();   // the project's folder format
+  RegisterEcdFormat();              // Event Camera Dataset folder (events.txt)
+  RegisterRosbagFormat();           // .bag (ROS bag v2.0, by its magic)
 }
 
 }  // namespace evtrack
