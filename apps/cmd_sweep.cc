@@ -167,6 +167,11 @@ int RunSweepCommand(const std::vector<std::string>& args) {
   if (!opts.Check(&why)) return Fail("sweep", why);
 
   if (FLAGS_emit_jobs) {
+    if (opts.validate_config) {
+      std::string last;
+      for (const SweepJob& j : ExpandJobs(config))
+        if (j.effective_config != last) opts.validate_config(last = j.effective_config, "variant '" + j.column + "'");
+    }
     std::vector<std::string> cmd = {SelfPath(), "sweep", "--config", fs::absolute(config.file).string(),
                                     "--out", out_dir};
     if (FLAGS_trials > 0) cmd.insert(cmd.end(), {"--trials", std::to_string(FLAGS_trials)});
