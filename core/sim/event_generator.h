@@ -27,7 +27,7 @@ struct EventGeneratorOptions {
   double C_neg = 0.5;
   double sigma_C = 0.03;
   int64_t refractory_us = 50;
-  double noise_rate_hz = 0.1;  // per pixel
+  double noise_rate_hz = 0.4;  // per pixel (DAVIS346-like background activity)
   double log_eps = 1e-3;
   uint64_t seed = 1;
   bool Check(std::string* why) const;

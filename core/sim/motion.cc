@@ -71,13 +71,13 @@ double Progress(double t, const HoverTiming& h) {
 class HoverMotion : public Motion {
  public:
   HoverMotion(uint64_t seed, const HoverTiming& h) : h_(h) {
-    const double amp[6] = {0.3, 0.2, 0.12, 8 * kDeg, 8 * kDeg, 10 * kDeg};
+    const double amp[6] = {0.45, 0.3, 0.18, 12 * kDeg, 12 * kDeg, 15 * kDeg};
     const double per[6] = {3.3, 2.7, 3.9, 4.1, 3.1, 3.6};
     base_ = std::make_unique<WaveMotion>(seed, amp, per);
     std::mt19937_64 rng(MixSeed(seed, 5));
-    const double jamp[6] = {0.002, 0.002, 0.0015, 0.1 * kDeg, 0.1 * kDeg, 0.08 * kDeg};
+    const double jamp[6] = {0.0015, 0.0015, 0.0015, 0.1 * kDeg, 0.1 * kDeg, 0.1 * kDeg};
     for (int i = 0; i < 6; ++i) {
-      const double f1 = 2.0 + 3.0 * (static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0));
+      const double f1 = 1.5 + 1.5 * (static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0));
       jitter_[i] = MakeWave(rng, jamp[i], 1.0 / f1);
     }
   }

@@ -8,9 +8,9 @@
 //           couple of degrees.
 //   6dof:   translation in x, y, z (~1 m/s peak, ~0.7-0.9 m/s mean) and
 //           roll/pitch/yaw of +-15..20 degrees.
-//   hover:  moves (a reduced 6dof motion) for hover_start_s, slows down over
+//   hover:  moves (a 6dof motion at ~80% amplitude) for hover_start_s, slows down over
 //           0.3 s, hovers until hover_end_s (>= 1.5 s of hover), speeds up
-//           again and moves; a drone-like jitter (~2 mm, ~0.1 degree, 2-5 Hz)
+//           again and moves; a drone-like jitter (~1.5 mm and ~0.1 degree per axis, 1.5-3 Hz)
 //           is added throughout.
 // The seed picks phases (and the jitter), amplitudes are fixed per kind.
 #include <cstdint>

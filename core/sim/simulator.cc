@@ -199,12 +199,18 @@ Status Simulator::Run(const EventChunkFn& on_events, const DepthFrameFn& on_dept
   return Status::Ok();
 }
 
+Scene MakeSpecScene(const SimulationSpec& spec, uint64_t seed) { return MakeScene(spec.scene, MixSeed(seed, 1)); }
+
+std::unique_ptr<Motion> MakeSpecMotion(const SimulationSpec& spec, uint64_t seed, const Scene& scene) {
+  return MakeMotion(spec.motion, MixSeed(seed, 2), scene.wall_z, spec.hover);
+}
+
 Status SimulateToFolder(const std::string& name, const SimulationSpec& spec, const SimulatorOptions& o,
                         const std::string& dir, SimulationSummary* summary) {
   std::string why;
   if (!o.Check(&why)) return Status::Error(name + ": simulator options: " + why);
-  const Scene scene = MakeScene(spec.scene, MixSeed(o.seed, 1));
-  const std::unique_ptr<Motion> motion = MakeMotion(spec.motion, MixSeed(o.seed, 2), scene.wall_z, spec.hover);
+  const Scene scene = MakeSpecScene(spec, o.seed);
+  const std::unique_ptr<Motion> motion = MakeSpecMotion(spec, o.seed, scene);
   Simulator sim(scene, *motion, o);
   SequenceFolderWriter w;
   const bool with_depth = o.depth_rate_hz > 0;

@@ -101,6 +101,10 @@ struct SimulationSpec {
   HoverTiming hover;
 };
 
+// The scene and motion SimulateToFolder uses for `spec` and a seed.
+Scene MakeSpecScene(const SimulationSpec& spec, uint64_t seed);
+std::unique_ptr<Motion> MakeSpecMotion(const SimulationSpec& spec, uint64_t seed, const Scene& scene);
+
 // Simulates `spec` with `options` (options.seed drives scene, motion and
 // events) and writes the project's sequence folder `dir` (evtrack_format.h),
 // with the simulator parameters under `source:` in sequence.yaml.
