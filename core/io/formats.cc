@@ -1,8 +1,10 @@
 // The list of sequence formats, in detection order. Each format module adds
 // one Register...() call here (declared in its own header).
 #include "core/io/builtin.h"
+#include "core/io/dsec.h"
 #include "core/io/ecd.h"
 #include "core/io/evtrack_format.h"
+#include "core/io/mvsec.h"
 #include "core/io/rosbag_sequence.h"
 #include "core/io/sequence.h"
 
@@ -13,6 +15,8 @@ void RegisterAllSequenceFormats() {
   RegisterSequenceFolderFormat();   // the project's folder format
   RegisterEcdFormat();              // Event Camera Dataset folder (events.txt)
   RegisterRosbagFormat();           // .bag (ROS bag v2.0, by its magic)
+  RegisterMvsecFormat();            // HDF5 with davis/left/events
+  RegisterDsecFormat();             // HDF5 with events/{x,y,t,p}
 }
 
 }  // namespace evtrack
