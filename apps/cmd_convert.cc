@@ -1,0 +1,99 @@
+// evtrack convert PATH --out DIR [--start S] [--end S] [--dataset X.yaml] [--json]
+// Writes any readable input (or a time slice of it) in the project's
+// sequence format; a thin wrapper around WriteSequenceFolder (which streams).
+#include <dirent.h>
+#include <sys/stat.h>
+
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/command.h"
+#include "apps/common_flags.h"
+#include "core/io/evtrack_format.h"
+#include "core/io/sequence.h"
+#include "core/time.h"
+
+namespace evtrack {
+namespace app {
+namespace {
+
+// True if `dir` is missing, an empty folder, or a sequence folder (rewritten).
+bool SafeToWrite(const std::string& dir) {
+  struct stat st;
+  if (stat(dir.c_str(), &st) != 0) return true;
+  if (!S_ISDIR(st.st_mode)) return false;
+  if (IsSequenceFolder(dir)) return true;
+  DIR* d = opendir(dir.c_str());
+  if (!d) return false;
+  bool empty = true;
+  while (dirent* e = readdir(d)) {
+    const std::string n = e->d_name;
+    if (n != "." && n != "..") empty = false;
+  }
+  closedir(d);
+  return empty;
+}
+
+int RunConvert(const std::vector<std::string>& args) {
+  if (args.size() != 1) return Fail("convert", "expected exactly one input PATH (see evtrack convert --help)");
+  if (FLAGS_out.empty()) return Fail("convert", "--out DIR is required");
+  if (!SafeToWrite(FLAGS_out))
+    return Fail("convert", FLAGS_out + ": exists and is neither empty nor a sequence folder; refusing to write into it");
+  if (FLAGS_start != -1 && FLAGS_start < 0) return Fail("convert", "--start must be >= 0 seconds");
+  if (FLAGS_end != -1 && FLAGS_end < 0) return Fail("convert", "--end must be >= 0 seconds");
+  if (FLAGS_start >= 0 && FLAGS_end >= 0 && FLAGS_end <= FLAGS_start)
+    return Fail("convert", "--end must be after --start");
+  std::unique_ptr<Sequence> seq;
+  SequenceOpenOptions opts;
+  opts.dataset_config = FLAGS_dataset;
+  Status s = OpenSequence(args[0], opts, &seq);
+  if (!s.ok()) return Fail("convert", s.message());
+  const Status rig_ok = seq->rig().Check();
+  if (!rig_ok.ok())
+    return Fail("convert", args[0] + ": no usable calibration (" + rig_ok.message() +
+                               "): pass --dataset configs/datasets/X.yaml");
+  const int64_t t0 = FLAGS_start >= 0 ? seq->t_begin_ns() + SecToNs(FLAGS_start) : seq->t_begin_ns();
+  const int64_t t1 = FLAGS_end >= 0 ? seq->t_begin_ns() + SecToNs(FLAGS_end) : INT64_MAX;
+  if (t0 > seq->t_end_ns())
+    return Fail("convert", "--start " + std::to_string(FLAGS_start) + " s is after the end of the input (" +
+                               std::to_string(NsToSec(seq->t_end_ns() - seq->t_begin_ns())) + " s)");
+  s = WriteSequenceFolder(*seq, FLAGS_out, t0, t1);
+  if (!s.ok()) return Fail("convert", s.message());
+  std::unique_ptr<Sequence> written;
+  s = OpenSequenceFolder(FLAGS_out, &written);
+  if (!s.ok()) return Fail("convert", "the written folder does not read back: " + s.message());
+  const Trajectory* gt = written->groundtruth();
+  if (FLAGS_json) {
+    nlohmann::json j = {{"input", args[0]},
+                        {"format", seq->format()},
+                        {"out", FLAGS_out},
+                        {"t_begin_s", FormatSec9(written->t_begin_ns())},
+                        {"duration_s", NsToSec(written->t_end_ns() - written->t_begin_ns())},
+                        {"stereo", written->has_right()},
+                        {"groundtruth_poses", gt ? gt->size() : 0},
+                        {"depth", written->has_depth()}};
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("%s (%s) -> %s\n  duration:     %.3f s from %s s\n  stereo:       %s\n  ground truth: %zu poses\n"
+                "  depth:        %s\n",
+                args[0].c_str(), seq->format().c_str(), FLAGS_out.c_str(),
+                NsToSec(written->t_end_ns() - written->t_begin_ns()), FormatSec9(written->t_begin_ns()).c_str(),
+                written->has_right() ? "yes" : "no", gt ? gt->size() : size_t{0}, written->has_depth() ? "yes" : "no");
+  }
+  return 0;
+}
+
+}  // namespace
+
+EVTRACK_REGISTER_COMMAND(kConvert,
+                         {"convert", "writes any readable input (or a time slice of it) in the project's sequence format",
+                          "evtrack convert PATH --out DIR [--start S] [--end S] [--dataset configs/datasets/X.yaml] "
+                          "[--json]\n\n"
+                          "PATH: a ROS bag, an MVSEC or DSEC HDF5 file, an Event Camera Dataset folder, a sequence\n"
+                          "folder or a built-in name. --start/--end: seconds from the beginning of the input.\n"
+                          "DIR must be missing, empty or a sequence folder (then rewritten).",
+                          {"out", "start", "end", "dataset"}, &RunConvert});
+
+}  // namespace app
+}  // namespace evtrack
