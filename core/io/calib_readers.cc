@@ -93,6 +93,10 @@ Status SetDistortion(const std::string& model, const std::vector<double>& coeffs
   if (!ParseDistortionModel(model == "radial-tangential" ? "radtan" : model, &cam->distortion))
     return Status::Error(where + ": unknown distortion model '" + model + "'");
   cam->coeffs = coeffs;
+  if (coeffs.empty()) {
+    cam->distortion = DistortionModel::kNone;
+    return Status::Ok();
+  }
   if (cam->distortion == DistortionModel::kRadTan && coeffs.size() != 4 && coeffs.size() != 5)
     return Status::Error(where + ": radtan/plumb_bob needs 4 or 5 coefficients, got " + std::to_string(coeffs.size()));
   if (cam->distortion == DistortionModel::kEquidistant && coeffs.size() != 4)
@@ -204,33 +208,35 @@ Status ReadEsvoCalib(const std::string& left_yaml, const std::string& right_yaml
 }
 
 namespace {
-Status ParseKalibrCam(const YAML::Node& n, const std::string& where, PinholeCamera* cam, bool* has_rect,
+Status ParseKalibrCam(const YAML::Node& n, const std::string& path, const std::string& cam_key, PinholeCamera* cam, bool* has_rect,
                       Eigen::Matrix3d* R, Eigen::Matrix<double, 3, 4>* P) {
-  if (!n || !n.IsMap()) return Status::Error(where + ": missing");
+  auto K = [&](const std::string& key) { return path + ": key '" + cam_key + (key.empty() ? "" : "." + key) + "'"; };
+  const std::string where = K("");
+  if (!n || !n.IsMap()) return Status::Error(where + " is missing");
   std::vector<double> v;
-  if (!n["intrinsics"]) return Status::Error(where + ".intrinsics: missing");
-  EVTRACK_RETURN_IF_ERROR(ReadNumbers(n["intrinsics"], where + ".intrinsics", &v));
-  if (v.size() != 4) return Status::Error(where + ".intrinsics: expected [fu, fv, pu, pv]");
+  if (!n["intrinsics"]) return Status::Error(K("intrinsics") + ": missing");
+  EVTRACK_RETURN_IF_ERROR(ReadNumbers(n["intrinsics"], K("intrinsics"), &v));
+  if (v.size() != 4) return Status::Error(K("intrinsics") + ": expected [fu, fv, pu, pv]");
   cam->fx = v[0];
   cam->fy = v[1];
   cam->cx = v[2];
   cam->cy = v[3];
-  if (!n["resolution"]) return Status::Error(where + ".resolution: missing");
-  EVTRACK_RETURN_IF_ERROR(ReadNumbers(n["resolution"], where + ".resolution", &v));
-  if (v.size() != 2) return Status::Error(where + ".resolution: expected [width, height]");
+  if (!n["resolution"]) return Status::Error(K("resolution") + ": missing");
+  EVTRACK_RETURN_IF_ERROR(ReadNumbers(n["resolution"], K("resolution"), &v));
+  if (v.size() != 2) return Status::Error(K("resolution") + ": expected [width, height]");
   cam->width = static_cast<int>(v[0]);
   cam->height = static_cast<int>(v[1]);
   std::string model = "radtan";
   if (n["distortion_model"]) EVTRACK_RETURN_IF_ERROR(Scalar(n, "distortion_model", where, &model));
   std::vector<double> d;
-  if (n["distortion_coeffs"]) EVTRACK_RETURN_IF_ERROR(ReadNumbers(n["distortion_coeffs"], where + ".distortion_coeffs", &d));
-  EVTRACK_RETURN_IF_ERROR(SetDistortion(model, d, where + ".distortion_model", cam));
+  if (n["distortion_coeffs"]) EVTRACK_RETURN_IF_ERROR(ReadNumbers(n["distortion_coeffs"], K("distortion_coeffs"), &d));
+  EVTRACK_RETURN_IF_ERROR(SetDistortion(model, d, K("distortion_model"), cam));
   *has_rect = n["rectification_matrix"] && n["projection_matrix"];
   if (*has_rect) {
     Eigen::MatrixXd m;
-    EVTRACK_RETURN_IF_ERROR(ReadYamlMatrix(n["rectification_matrix"], where + ".rectification_matrix", 3, 3, &m));
+    EVTRACK_RETURN_IF_ERROR(ReadYamlMatrix(n["rectification_matrix"], K("rectification_matrix"), 3, 3, &m));
     *R = m;
-    EVTRACK_RETURN_IF_ERROR(ReadYamlMatrix(n["projection_matrix"], where + ".projection_matrix", 3, 4, &m));
+    EVTRACK_RETURN_IF_ERROR(ReadYamlMatrix(n["projection_matrix"], K("projection_matrix"), 3, 4, &m));
     *P = m;
   }
   const Status s = cam->Check();
@@ -244,8 +250,8 @@ Status ReadKalibrCamchain(const std::string& path, StereoRig* rig) {
   EVTRACK_RETURN_IF_ERROR(LoadYamlFile(path, &root));
   RosCameraCalib l, r;
   bool lrect = false, rrect = false;
-  EVTRACK_RETURN_IF_ERROR(ParseKalibrCam(root["cam0"], path + ": key 'cam0'", &l.camera, &lrect, &l.R, &l.P));
-  EVTRACK_RETURN_IF_ERROR(ParseKalibrCam(root["cam1"], path + ": key 'cam1'", &r.camera, &rrect, &r.R, &r.P));
+  EVTRACK_RETURN_IF_ERROR(ParseKalibrCam(root["cam0"], path, "cam0", &l.camera, &lrect, &l.R, &l.P));
+  EVTRACK_RETURN_IF_ERROR(ParseKalibrCam(root["cam1"], path, "cam1", &r.camera, &rrect, &r.R, &r.P));
   if (!root["cam1"]["T_cn_cnm1"]) return Status::Error(path + ": key 'cam1.T_cn_cnm1' is missing");
   EVTRACK_RETURN_IF_ERROR(ReadTransform(root["cam1"]["T_cn_cnm1"], path + ": key 'cam1.T_cn_cnm1'", &l.T_right_left));
   l.has_T_right_left = true;

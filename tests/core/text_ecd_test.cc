@@ -93,6 +93,7 @@ Status ReadAll(const std::string& dir) {
 TEST(TextEcd, DamagedLinesNameFileAndLine) {
   const std::string dir = TempDir("bad");
   const std::string ev = dir + "/events.txt";
+  std::remove((dir + "/calib.txt").c_str());  // left over from an earlier run
   struct Case {
     std::string text, want;
   };
