@@ -1,7 +1,8 @@
 #pragma once
 // FrameRecord: what the tracker did on one frame, one row of frames.csv.
 //
-// Units: times in ns (t_ns) and milliseconds (*_ms); costs are Ceres costs
+// Units: times in ns (t_ns) and milliseconds (*_ms: CPU time of the tracking
+// thread, see ThreadCpuMs in solvers/tracker.h); costs are Ceres costs
 // (0.5 * sum of robustified squared residuals, residuals in intensity units
 // 0..255); lambdas are smallest eigenvalues of J^T J at the INITIAL pose of
 // the frame (see solvers/degeneracy.h for the two modes).

@@ -17,9 +17,7 @@ namespace evtrack {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+double MsSince(double t0_ms) { return ThreadCpuMs() - t0_ms; }
 }  // namespace
 
 Status RunOfflinePipeline(const Sequence& seq, const TrackerConfig& config, const RunOptions& options,
@@ -170,15 +168,15 @@ Status RunOfflinePipeline(const Sequence& seq, const TrackerConfig& config, cons
     if (config.tracker.motion_model == "constant_velocity" && have_prev)
       T_init = T_world_cam * (T_world_prev.inverse() * T_world_cam);
 
-    auto c0 = Clock::now();
+    double c0 = ThreadCpuMs();
     std::shared_ptr<const TrackingImage> ts_img = ts->Build(t);
     rec.ts_build_ms = MsSince(c0);
-    c0 = Clock::now();
+    c0 = ThreadCpuMs();
     SE3 T_cur_ref_init;
     tracker.SelectPoints(map, T_init, cam, *ts_img, MixSeed(options.seed, static_cast<uint64_t>(k)), &points_ref,
                          &T_cur_ref_init);
     const double select_ms = MsSince(c0);
-    c0 = Clock::now();
+    c0 = ThreadCpuMs();
     const DegeneracyResult deg = analyzer.Analyze(*ts_img, cam, points_ref, T_cur_ref_init);
     rec.degeneracy_ms = MsSince(c0);
     rec.lambda_canonical = deg.lambda_canonical;
@@ -202,7 +200,7 @@ Status RunOfflinePipeline(const Sequence& seq, const TrackerConfig& config, cons
     std::shared_ptr<const TrackingImage> em_img;
     if (kind == RepresentationKind::kEm) {
       CHECK(em) << "policy '" << policy->name() << "' chose EM but declared it never would";
-      c0 = Clock::now();
+      c0 = ThreadCpuMs();
       em_img = em->Build(t);
       rec.em_build_ms = MsSince(c0);
     }

@@ -1,7 +1,7 @@
 #include "solvers/tracker.h"
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <random>
 
@@ -14,9 +14,7 @@
 namespace evtrack {
 
 namespace {
-double MsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
+double MsSince(double t0_ms) { return ThreadCpuMs() - t0_ms; }
 bool Project(const PinholeCamera& cam, const Eigen::Vector3d& p, double* u, double* v) {
   if (!(p.z() > kMinDepth)) return false;
   *u = cam.fx * p.x() / p.z() + cam.cx;
@@ -24,6 +22,12 @@ bool Project(const PinholeCamera& cam, const Eigen::Vector3d& p, double* u, doub
   return true;
 }
 }  // namespace
+
+double ThreadCpuMs() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
 
 uint64_t MixSeed(uint64_t seed, uint64_t stream) {
   uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (stream + 1);
@@ -43,6 +47,7 @@ void TrackerOptions::Read(YamlReader& r) {
   r.Get("linear_solver", &linear_solver);
   r.Get("function_tolerance", &function_tolerance);
   r.Get("parameter_tolerance", &parameter_tolerance);
+  r.Get("initial_trust_region_radius", &initial_trust_region_radius);
   r.Get("min_valid_points", &min_valid_points);
   r.Get("max_jump_m", &max_jump_m);
   r.Get("max_jump_deg", &max_jump_deg);
@@ -78,6 +83,8 @@ bool TrackerOptions::Check(std::string* why) const {
     return fail("linear_solver", "must be dense_normal_cholesky or dense_qr, got '" + linear_solver + "'");
   if (!(function_tolerance >= 0.0)) return fail("function_tolerance", "must be >= 0");
   if (!(parameter_tolerance >= 0.0)) return fail("parameter_tolerance", "must be >= 0");
+  if (!(initial_trust_region_radius > 0.0 && initial_trust_region_radius < 1e16))
+    return fail("initial_trust_region_radius", "must be in (0, 1e16)");
   if (min_valid_points < 6) return fail("min_valid_points", "must be >= 6 (six unknowns)");
   if (!(max_jump_m > 0.0)) return fail("max_jump_m", "must be > 0");
   if (!(max_jump_deg > 0.0 && max_jump_deg <= 180.0)) return fail("max_jump_deg", "must be in (0, 180]");
@@ -101,6 +108,7 @@ YAML::Node TrackerOptions::ToYaml() const {
   n["linear_solver"] = linear_solver;
   n["function_tolerance"] = function_tolerance;
   n["parameter_tolerance"] = parameter_tolerance;
+  n["initial_trust_region_radius"] = initial_trust_region_radius;
   n["min_valid_points"] = min_valid_points;
   n["max_jump_m"] = max_jump_m;
   n["max_jump_deg"] = max_jump_deg;
@@ -169,7 +177,7 @@ int Tracker::SelectPoints(const SemiDenseMap& map, const SE3& T_world_cam_init, 
 
 TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
                            const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref_init) const {
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = ThreadCpuMs();
   TrackResult res;
   res.T_cur_ref = T_cur_ref_init;
   FrameRecord& rec = res.record;
@@ -203,6 +211,7 @@ TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
   so.function_tolerance = options_.function_tolerance;
   so.parameter_tolerance = options_.parameter_tolerance;
   so.gradient_tolerance = 1e-12;
+  so.initial_trust_region_radius = options_.initial_trust_region_radius;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   rec.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
@@ -243,7 +252,7 @@ TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
 
 TrackResult Tracker::Track(const TrackingImage& image, const SemiDenseMap& map, const SE3& T_world_cam_init,
                            const PinholeCamera& cam, uint64_t seed, SE3* T_world_cam) const {
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = ThreadCpuMs();
   std::vector<Eigen::Vector3d> pts;
   SE3 T_cur_ref_init;
   SelectPoints(map, T_world_cam_init, cam, image, seed, &pts, &T_cur_ref_init);

@@ -47,14 +47,15 @@ struct TrackerOptions {
   int points_per_block = 50;
   bool autodiff = false;
   std::string linear_solver = "dense_normal_cholesky";  // | dense_qr
-  double function_tolerance = 1e-4;         // Ceres relative cost decrease
+  double function_tolerance = 1e-3;         // Ceres relative cost decrease (ESVO: 1e-3)
   double parameter_tolerance = 1e-6;        // Ceres relative step
+  double initial_trust_region_radius = 1e4;  // Ceres LM: damping 1/radius of diag(J^T J)
   int min_valid_points = 100;
   double max_jump_m = 0.1;                  // per frame, from the initial guess
   double max_jump_deg = 10.0;
   double inlier_residual = 200.0;           // r <= this at the solution = inlier (on event evidence; blank = 255)
   double min_inlier_fraction = 0.05;        // of the sampled points, at the solution
-  std::string motion_model = "none";        // none | constant_velocity (initial guess)
+  std::string motion_model = "constant_velocity";  // none (last pose, as ESVO) | constant_velocity
 
   void Read(YamlReader& r);  // reads the keys above, then r.Finish()
   bool Check(std::string* why) const;
@@ -101,6 +102,11 @@ class Tracker {
 void CountValidInliers(const TrackingImage& image, const PinholeCamera& cam,
                        const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref,
                        double inlier_residual, int* valid, int* inliers);
+
+// CPU time of the calling thread in ms (CLOCK_THREAD_CPUTIME_ID): the
+// *_ms timings of FrameRecord are CPU time of the one tracking thread, so
+// they measure the work on one core even on a loaded machine.
+double ThreadCpuMs();
 
 // Deterministic 64-bit mixing of a seed and a stream index (splitmix64).
 uint64_t MixSeed(uint64_t seed, uint64_t stream);

@@ -26,14 +26,15 @@ tracker:
   points_per_block: 50
   autodiff: false
   linear_solver: dense_normal_cholesky   # | dense_qr
-  function_tolerance: 1.0e-4
+  function_tolerance: 1.0e-3
   parameter_tolerance: 1.0e-6
+  initial_trust_region_radius: 1.0e4
   min_valid_points: 100
   min_inlier_fraction: 0.05
   inlier_residual: 200.0
   max_jump_m: 0.1
   max_jump_deg: 10.0
-  motion_model: none          # none | constant_velocity
+  motion_model: constant_velocity   # none (last pose, as ESVO) | constant_velocity
 degeneracy:
   esvo_batch_size: 300
 pipeline:

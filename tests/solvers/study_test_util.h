@@ -1,6 +1,8 @@
 #pragma once
 // Helpers for the sweep tests: a fake `evtrack track` (a shell script with
 // the same CLI contract) and a ground-truth trajectory.
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,7 +16,7 @@ namespace study_test {
 
 // A fresh folder under the gtest temp dir.
 inline std::string FreshDir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "/evtrack_study_" + name;
+  const std::string d = ::testing::TempDir() + "/evtrack_study_" + name + "_" + std::to_string(getpid());
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;

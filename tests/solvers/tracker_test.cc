@@ -79,6 +79,7 @@ TEST_P(TrackerRepresentation, RecoversPerturbationOnTsAndEm) {
   TrackerOptions o;
   o.parameterization = std::get<1>(GetParam());
   o.max_iterations = 30;
+  o.function_tolerance = 1e-6;  // converge fully: this checks the basin and the precision
   const Tracker tracker(o);
   SE3 T_world_est;
   const TrackResult res = tracker.Track(*img, MapOf(pts), (Perturbation() * kTrue).inverse(), cam, 3, &T_world_est);
@@ -104,6 +105,7 @@ TEST(Tracker, RobustLossesResistThirtyPercentOutliers) {
     o.loss = loss;
     o.loss_scale = loss == "tukey" ? 100.0 : 50.0;
     o.max_iterations = 30;
+  o.function_tolerance = 1e-6;  // converge fully: this checks the basin and the precision
     o.max_points = 4000;
     o.min_inlier_fraction = 0.0;
     const Tracker tracker(o);
