@@ -1,0 +1,150 @@
+// `evtrack track` end to end on a short built-in sequence (1 s).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace evtrack {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct CliResult {
+  int code = -1;
+  std::string out;
+};
+
+CliResult Track(const std::string& args) {
+  CliResult r;
+  const std::string cmd = std::string(EVTRACK_BIN) + " track " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof(buf), p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string Dir(const std::string& name) {
+  const std::string d = std::string(EVTRACK_BINARY_DIR) + "/test_tmp/track_" + name;
+  fs::remove_all(d);
+  return d;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+const std::string kCfg = std::string(EVTRACK_SOURCE_DIR) + "/configs/trackers/";
+
+TEST(TrackCli, WritesTrajectoryFramesRunJsonAndSnapshots) {
+  const std::string out = Dir("tsem");
+  const CliResult r = Track("--config " + kCfg + "tsem4000.yaml --sequence simu_office_planar --duration 1 --seed 3 "
+                      "--snapshot-at 0.5 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("frames"));
+  for (const char* f : {"trajectory.txt", "frames.csv", "run.json", "config.yaml", "snapshot_0.500_ts.png",
+                        "snapshot_0.500_em.png", "snapshot_0.500_map.ply"})
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  // No temporary files left behind.
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  const nlohmann::json j = nlohmann::json::parse(Slurp(out + "/run.json"));
+  for (const char* k : {"frames", "lost_frames", "realtime_factor", "tracker_ms_mean", "iterations_mean", "seed",
+                        "ts_build_ms_mean", "em_build_ms_mean", "degeneracy_ms_mean", "versions", "config"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["seed"].get<int>(), 3);
+  EXPECT_EQ(j["config"]["policy"]["name"], "tsem");
+  // 100 Hz for 1 s, minus the ticks before the first map (20 ms window).
+  const int frames = j["frames"].get<int>();
+  EXPECT_GE(frames, 95);
+  EXPECT_LE(frames, 100);
+  // frames.csv: header + one row per frame; trajectory: one line per tracked frame.
+  std::ifstream csv(out + "/frames.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, frames);
+  std::ifstream traj(out + "/trajectory.txt");
+  int poses = 0;
+  while (std::getline(traj, line))
+    if (!line.empty() && line[0] != '#') ++poses;
+  EXPECT_EQ(poses, frames - j["lost_frames"].get<int>());
+  // With the ground-truth map the tracker stays close to the truth.
+  ASSERT_TRUE(j["ate"].is_object());
+  EXPECT_LT(j["ate"]["rmse_m"].get<double>(), 0.03);
+}
+
+TEST(TrackCli, SameSeedGivesTheSameTrajectoryByteForByte) {
+  const std::string a = Dir("det_a"), b = Dir("det_b");
+  const std::string args = "--config " + kCfg + "ts.yaml --duration 1 --seed 5 --end 0.5 --out ";
+  ASSERT_EQ(Track(args + a).code, 0);
+  ASSERT_EQ(Track(args + b).code, 0);
+  const std::string ta = Slurp(a + "/trajectory.txt");
+  EXPECT_GT(ta.size(), 1000u);
+  EXPECT_EQ(ta, Slurp(b + "/trajectory.txt"));
+  // frames.csv is identical apart from the timing columns.
+  auto strip = [](const std::string& csv) {
+    std::stringstream in(csv), out;
+    std::string line;
+    while (std::getline(in, line)) {
+      std::stringstream ls(line);
+      std::string cell;
+      int col = 0;
+      while (std::getline(ls, cell, ',')) {
+        if (col < 13 || col > 16) out << cell << ',';
+        ++col;
+      }
+      out << '\n';
+    }
+    return out.str();
+  };
+  EXPECT_EQ(strip(Slurp(a + "/frames.csv")), strip(Slurp(b + "/frames.csv")));
+}
+
+TEST(TrackCli, BadInputsFailWithAClearMessage) {
+  const std::string out = Dir("bad");
+  fs::create_directories(out);
+  {
+    std::ofstream(out + "/bad.yaml") << "tracker:\n  max_iteratons: 3\n";
+    const CliResult r = Track("--config " + out + "/bad.yaml --duration 1 --out " + out + "/o");
+    EXPECT_NE(r.code, 0);
+    EXPECT_THAT(r.out, HasSubstr("bad.yaml"));
+    EXPECT_THAT(r.out, HasSubstr("tracker.max_iteratons"));
+  }
+  {
+    const CliResult r = Track("--config " + kCfg + "ts.yaml --duration 1 --map stereo --out " + out + "/o");
+    EXPECT_NE(r.code, 0);
+    EXPECT_THAT(r.out, HasSubstr("stereo"));
+  }
+  {
+    const CliResult r = Track("--config " + kCfg + "ts.yaml --duration 1 --snapshot-at x --out " + out + "/o");
+    EXPECT_NE(r.code, 0);
+    EXPECT_THAT(r.out, HasSubstr("snapshot"));
+  }
+  {
+    const CliResult r = Track("--config " + kCfg + "ts.yaml --duration 1");
+    EXPECT_NE(r.code, 0);
+    EXPECT_THAT(r.out, HasSubstr("--out"));
+  }
+  {
+    const CliResult r = Track("--config " + kCfg + "nope.yaml --out " + out + "/o");
+    EXPECT_NE(r.code, 0);
+    EXPECT_THAT(r.out, HasSubstr("nope.yaml"));
+  }
+  EXPECT_FALSE(fs::exists(out + "/o/run.json"));
+}
+
+}  // namespace
+}  // namespace evtrack
