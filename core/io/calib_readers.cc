@@ -3,6 +3,8 @@
 #include <cmath>
 #include <fstream>
 
+#include <Eigen/SVD>
+
 #include "core/io/project_calib.h"
 
 namespace evtrack {
@@ -116,6 +118,19 @@ std::string ReplaceLast(const std::string& s, const std::string& from, const std
   return s.substr(0, at) + to + s.substr(at + from.size());
 }
 
+// Published rectification matrices carry 6 digits, so they are rotations only
+// to ~1e-6: project onto the nearest rotation (SVD) and refuse anything that
+// is not close to one.
+Status NearestRotation(const Eigen::Matrix3d& M, const std::string& where, Eigen::Matrix3d* R) {
+  if (!M.allFinite()) return Status::Error(where + ": non-finite rectification matrix");
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d Q = svd.matrixU() * svd.matrixV().transpose();
+  if (Q.determinant() < 0 || (Q - M).norm() > 1e-3)
+    return Status::Error(where + ": the rectification matrix is not a rotation");
+  *R = Q;
+  return Status::Ok();
+}
+
 }  // namespace
 
 Status ReadYamlMatrix(const YAML::Node& node, const std::string& where, int rows, int cols, Eigen::MatrixXd* m) {
@@ -169,8 +184,8 @@ Status RigFromRosCameras(const RosCameraCalib& l, const RosCameraCalib& r, const
   out.left = l.camera;
   out.right = r.camera;
   out.has_right = true;
-  out.R_rect_left = l.R;
-  out.R_rect_right = r.R;
+  EVTRACK_RETURN_IF_ERROR(NearestRotation(l.R, where + ": left", &out.R_rect_left));
+  EVTRACK_RETURN_IF_ERROR(NearestRotation(r.R, where + ": right", &out.R_rect_right));
   out.rectified = PinholeCamera();
   out.rectified.width = l.camera.width;
   out.rectified.height = l.camera.height;
@@ -186,8 +201,8 @@ Status RigFromRosCameras(const RosCameraCalib& l, const RosCameraCalib& r, const
     out.T_right_left = r.T_right_left;
   } else {
     // p_rectR = p_rectL - (b, 0, 0)  =>  T_right_left = R_R^T [R_L | -(b,0,0)].
-    const Eigen::Matrix3d Rrl = r.R.transpose() * l.R;
-    const Eigen::Vector3d t = -r.R.transpose() * Eigen::Vector3d(out.baseline_m, 0, 0);
+    const Eigen::Matrix3d Rrl = out.R_rect_right.transpose() * out.R_rect_left;
+    const Eigen::Vector3d t = -out.R_rect_right.transpose() * Eigen::Vector3d(out.baseline_m, 0, 0);
     out.T_right_left = SE3(Rrl, t);
   }
   out.events_rectified = false;
@@ -314,8 +329,8 @@ Status ReadDsecCamToCam(const std::string& path, StereoRig* rig) {
   EVTRACK_RETURN_IF_ERROR(ReadYamlMatrix(ext["R_rect0"], path + ": key 'extrinsics.R_rect0'", 3, 3, &R0));
   EVTRACK_RETURN_IF_ERROR(ReadYamlMatrix(ext["R_rect3"], path + ": key 'extrinsics.R_rect3'", 3, 3, &R3));
   out.T_right_left = T32 * T21 * T10;
-  out.R_rect_left = R0;
-  out.R_rect_right = R3;
+  EVTRACK_RETURN_IF_ERROR(NearestRotation(R0, path + ": key 'extrinsics.R_rect0'", &out.R_rect_left));
+  EVTRACK_RETURN_IF_ERROR(NearestRotation(R3, path + ": key 'extrinsics.R_rect3'", &out.R_rect_right));
   out.baseline_m = -(out.R_rect_right * out.T_right_left.translation()).x();
   out.has_right = true;
   out.events_rectified = false;
