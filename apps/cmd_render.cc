@@ -1,8 +1,8 @@
 // evtrack render: PNGs of a representation (TS / EM) and of its negative
 // tracking image at one time of a sequence, at the rectified resolution.
-#include <cstdio>
-
 #include <gflags/gflags.h>
+
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
@@ -22,15 +22,16 @@ namespace app {
 namespace {
 
 int RunRender(const std::vector<std::string>& args) {
-  if (!args.empty()) return Fail("render", "unexpected argument '" + args[0] + "' (see evtrack render --help)");
+  if (!args.empty())
+    return Fail("render", "unexpected argument '" + args[0] + "' (see evtrack render --help)");
   if (FLAGS_sequence.empty()) return Fail("render", "--sequence PATH|NAME is required");
   if (FLAGS_out.empty()) return Fail("render", "--out DIR is required");
   if (FLAGS_num_events < 0) return Fail("render", "--num-events must be >= 0");
 
   // Representation options: --config FILE (a YAML map of the representation's
   // keys), then --num-events on top for the EM.
-  YamlReader options = FLAGS_config.empty() ? YamlReader::FromString("{}", "<defaults>")
-                                            : YamlReader::FromFile(FLAGS_config);
+  YamlReader options =
+      FLAGS_config.empty() ? YamlReader::FromString("{}", "<defaults>") : YamlReader::FromFile(FLAGS_config);
   if (FLAGS_num_events > 0) {
     if (FLAGS_rep != "em") return Fail("render", "--num-events applies to --rep em only");
     YAML::Node node = options.node();
@@ -54,10 +55,14 @@ int RunRender(const std::vector<std::string>& args) {
   s = RenderAt(*seq, req, &res);
   if (!s.ok()) return Fail("render", s.message());
   if (FLAGS_json) {
-    nlohmann::json j = {{"rep", FLAGS_rep},          {"t_s", FLAGS_t},
-                        {"t_ns", res.t_ns},           {"stamp_ns", res.stamp_ns},
-                        {"width", res.width},         {"height", res.height},
-                        {"events", res.events_read},  {"positive", res.positive_png},
+    nlohmann::json j = {{"rep", FLAGS_rep},
+                        {"t_s", FLAGS_t},
+                        {"t_ns", res.t_ns},
+                        {"stamp_ns", res.stamp_ns},
+                        {"width", res.width},
+                        {"height", res.height},
+                        {"events", res.events_read},
+                        {"positive", res.positive_png},
                         {"negative", res.negative_png}};
     std::printf("%s\n", j.dump().c_str());
   } else {
@@ -71,18 +76,19 @@ int RunRender(const std::vector<std::string>& args) {
 
 }  // namespace
 
-EVTRACK_REGISTER_COMMAND(kRender, {"render", "writes PNGs of the TS / EM and their negative tracking images at a time",
-                                   "evtrack render --sequence PATH|NAME --rep ts|em --t SECONDS --out DIR\n"
-                                   "               [--num_events N] [--config REP.yaml]\n\n"
-                                   "Writes DIR/<rep>_<t>.png (the representation, 0..255) and\n"
-                                   "DIR/<rep>_<t>_negative.png (the tracking image 255 - G * I) at the rectified\n"
-                                   "resolution, from the left camera's events with t <= start + SECONDS. <t> is SECONDS with\n"
-                                   "trailing zeros removed (0.5, 1, 0.015). --config: a YAML map of the\n"
-                                   "representation's keys (ts: decay_s, blur_kernel, blur_sigma, polarity,\n"
-                                   "median_filter; em: num_events, blur_kernel, blur_sigma, polarity, stamp, trigger).",
-                                   {"sequence", "rep", "t", "out", "num_events", "config", "dataset",
-                                    "duration", "seed"},
-                                   &RunRender});
+EVTRACK_REGISTER_COMMAND(
+    kRender, {"render",
+              "writes PNGs of the TS / EM and their negative tracking images at a time",
+              "evtrack render --sequence PATH|NAME --rep ts|em --t SECONDS --out DIR\n"
+              "               [--num_events N] [--config REP.yaml]\n\n"
+              "Writes DIR/<rep>_<t>.png (the representation, 0..255) and\n"
+              "DIR/<rep>_<t>_negative.png (the tracking image 255 - G * I) at the rectified\n"
+              "resolution, from the left camera's events with t <= start + SECONDS. <t> is SECONDS with\n"
+              "trailing zeros removed (0.5, 1, 0.015). --config: a YAML map of the\n"
+              "representation's keys (ts: decay_s, blur_kernel, blur_sigma, polarity,\n"
+              "median_filter; em: num_events, blur_kernel, blur_sigma, polarity, stamp, trigger).",
+              {"sequence", "rep", "t", "out", "num_events", "config", "dataset", "duration", "seed"},
+              &RunRender});
 
 }  // namespace app
 }  // namespace evtrack

@@ -1,9 +1,9 @@
 #include "representations/event_map.h"
 
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <glog/logging.h>
 
 namespace evtrack {
 namespace {
@@ -120,8 +120,8 @@ std::shared_ptr<const TrackingImage> EventMap::Build(int64_t t_ns) {
   since_build_ = 0;
   std::vector<float> values(positive_.size());
   blur_.BlurNegative(positive_.data(), values.data());
-  return std::make_shared<const TrackingImage>(rect_.width(), rect_.height(), std::move(values), rect_.valid_mask(),
-                                               stamp);
+  return std::make_shared<const TrackingImage>(rect_.width(), rect_.height(), std::move(values),
+                                               rect_.valid_mask(), stamp);
 }
 
 }  // namespace evtrack

@@ -31,7 +31,8 @@ EventRectifier::EventRectifier(const StereoRig& rig, CameraSide side) {
     throw Error("event rectifier: camera sizes must be positive (raw " + std::to_string(raw_width_) + "x" +
                 std::to_string(raw_height_) + ", rectified " + std::to_string(width_) + "x" +
                 std::to_string(height_) + ")");
-  if (raw_width_ > 65536 || raw_height_ > 65536) throw Error("event rectifier: raw image larger than 65536 pixels");
+  if (raw_width_ > 65536 || raw_height_ > 65536)
+    throw Error("event rectifier: raw image larger than 65536 pixels");
   lut_.assign(static_cast<size_t>(raw_width_) * raw_height_, -1);
   if (rig.events_rectified) {
     // Raw pixels are rectified pixels already.

@@ -1,9 +1,9 @@
 #include "representations/image_ops.h"
 
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <glog/logging.h>
 #include <opencv2/imgproc.hpp>
 
 namespace evtrack {
@@ -27,7 +27,8 @@ bool CheckBlurOptions(int kernel_size, double sigma, std::string* why) {
     return false;
   }
   if (!std::isfinite(sigma) || sigma > 100) {
-    *why = "blur_sigma must be a finite number <= 100 (<= 0: from the kernel size), got " + std::to_string(sigma);
+    *why = "blur_sigma must be a finite number <= 100 (<= 0: from the kernel size), got " +
+           std::to_string(sigma);
     return false;
   }
   return true;
@@ -97,7 +98,8 @@ void VerticalRow(const float* tmp, float* __restrict dst, int w, int h, int y, c
     const float* __restrict d = tmp + static_cast<size_t>(Reflect101(y + 1, h)) * w;
     const float* __restrict e = tmp + static_cast<size_t>(Reflect101(y + 2, h)) * w;
     const float k0 = k[0], k1 = k[1], k2 = k[2], k3 = k[3], k4 = k[4];
-    for (int x = 0; x < w; ++x) dst[x] = bias + sign * (k0 * a[x] + k1 * b[x] + k2 * c[x] + k3 * d[x] + k4 * e[x]);
+    for (int x = 0; x < w; ++x)
+      dst[x] = bias + sign * (k0 * a[x] + k1 * b[x] + k2 * c[x] + k3 * d[x] + k4 * e[x]);
     return;
   }
   const int ks = 2 * r + 1;
@@ -112,7 +114,8 @@ void VerticalRow(const float* tmp, float* __restrict dst, int w, int h, int y, c
 }
 
 template <int R>
-void SeparableBlur(const float* in, float* out, float* tmp, int w, int h, const float* k, int r, bool negative) {
+void SeparableBlur(const float* in, float* out, float* tmp, int w, int h, const float* k, int r,
+                   bool negative) {
   for (int y = 0; y < h; ++y)
     HorizontalRow<R>(in + static_cast<size_t>(y) * w, tmp + static_cast<size_t>(y) * w, w, k, r);
   for (int y = 0; y < h; ++y) VerticalRow<R>(tmp, out + static_cast<size_t>(y) * w, w, h, y, k, r, negative);

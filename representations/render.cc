@@ -44,7 +44,8 @@ Status RenderAt(const Sequence& seq, const RenderRequest& req, RenderResult* res
   if (!req.Check(&why)) return Status::Error("render: " + why);
   const int64_t t_ns = seq.t_begin_ns() + SecToNs(req.t_s);
   if (t_ns > seq.t_end_ns())
-    return Status::Error(seq.path() + ": t = " + FormatRenderTime(req.t_s) + " s is after the end of the sequence (" +
+    return Status::Error(seq.path() + ": t = " + FormatRenderTime(req.t_s) +
+                         " s is after the end of the sequence (" +
                          FormatRenderTime(NsToSec(seq.t_end_ns() - seq.t_begin_ns())) + " s long)");
   std::unique_ptr<Representation> rep;
   try {

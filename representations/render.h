@@ -18,12 +18,12 @@
 namespace evtrack {
 
 struct RenderRequest {
-  std::string rep = "ts";           // representation name (RepresentationNames())
-  double t_s = 0.0;                 // seconds from the start of the sequence
-  std::string out_dir;              // created if missing
+  std::string rep = "ts";  // representation name (RepresentationNames())
+  double t_s = 0.0;        // seconds from the start of the sequence
+  std::string out_dir;     // created if missing
   CameraSide side = CameraSide::kLeft;
   YamlReader* rep_options = nullptr;  // the representation's YAML keys, or null for defaults
-  double chunk_s = 0.05;            // read granularity
+  double chunk_s = 0.05;              // read granularity
 
   bool Check(std::string* why) const;
 };
@@ -31,9 +31,9 @@ struct RenderRequest {
 struct RenderResult {
   std::string positive_png, negative_png;
   int width = 0, height = 0;
-  int64_t t_ns = 0;              // absolute query time
-  int64_t stamp_ns = 0;          // the tracking image's stamp (EM window middle if configured)
-  uint64_t events_read = 0;      // events fed to the representation
+  int64_t t_ns = 0;          // absolute query time
+  int64_t stamp_ns = 0;      // the tracking image's stamp (EM window middle if configured)
+  uint64_t events_read = 0;  // events fed to the representation
 };
 
 // <T> in file names: seconds with up to 6 decimals, trailing zeros removed

@@ -1,9 +1,9 @@
 #include "representations/representation.h"
 
+#include <glog/logging.h>
+
 #include <map>
 #include <mutex>
-
-#include <glog/logging.h>
 
 #include "core/status.h"
 
@@ -45,8 +45,8 @@ void RegisterRepresentation(const std::string& name, RepresentationFactory facto
   CHECK(factory) << "null factory for representation '" << name << "'";
   if (!registering_builtins) EnsureBuiltins();  // user names never shadow built-ins
   std::lock_guard<std::mutex> lock(RegistryMutex());
-  CHECK(Registry().emplace(name, std::move(factory)).second) << "representation '" << name
-                                                             << "' registered twice";
+  CHECK(Registry().emplace(name, std::move(factory)).second)
+      << "representation '" << name << "' registered twice";
 }
 
 std::vector<std::string> RepresentationNames() {
@@ -68,7 +68,8 @@ std::unique_ptr<Representation> CreateRepresentation(const std::string& name, Ya
   }
   if (!factory) {
     std::string where = options ? options->file() + ": " : std::string();
-    throw Error(where + "unknown representation '" + name + "' (known: " + JoinNames(RepresentationNames()) + ")");
+    throw Error(where + "unknown representation '" + name + "' (known: " + JoinNames(RepresentationNames()) +
+                ")");
   }
   if (rig.rectified.width <= 0 || rig.rectified.height <= 0)
     throw Error("representation '" + name + "': the stereo rig has no rectified camera (size " +

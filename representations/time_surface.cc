@@ -1,11 +1,11 @@
 #include "representations/time_surface.h"
 
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
-
-#include <glog/logging.h>
 
 namespace evtrack {
 namespace {
@@ -20,8 +20,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // does not grow with a), 2^f by its degree-6 Taylor series in w = f ln 2
 // (remainder < 1.3e-7), 2^i by building the float's exponent bits.
 inline float ExpNeg(double a) {
-  const double z = a * -1.4426950408889634;            // <= 0
-  const int i = -static_cast<int>(0.5 - z);             // round(z) for z <= 0
+  const double z = a * -1.4426950408889634;  // <= 0
+  const int i = -static_cast<int>(0.5 - z);  // round(z) for z <= 0
   const float w = static_cast<float>((z - static_cast<double>(i)) * 0.6931471805599453);
   float p = 1.f / 720.f;
   p = p * w + 1.f / 120.f;
@@ -87,7 +87,8 @@ TimeSurface::TimeSurface(const StereoRig& rig, CameraSide side, const TimeSurfac
   positive_.resize(t_last_rel_.size());
 }
 
-std::unique_ptr<Representation> TimeSurface::Create(YamlReader* options, const StereoRig& rig, CameraSide side) {
+std::unique_ptr<Representation> TimeSurface::Create(YamlReader* options, const StereoRig& rig,
+                                                    CameraSide side) {
   TimeSurfaceOptions o;
   if (options) o.Read(*options);
   return std::make_unique<TimeSurface>(rig, side, o);
@@ -156,8 +157,8 @@ std::shared_ptr<const TrackingImage> TimeSurface::Build(int64_t t_ns) {
     MedianFilter(positive_.data(), rect_.width(), rect_.height(), options_.median_filter, positive_.data());
   std::vector<float> values(positive_.size());
   blur_.BlurNegative(positive_.data(), values.data());
-  return std::make_shared<const TrackingImage>(rect_.width(), rect_.height(), std::move(values), rect_.valid_mask(),
-                                               t_ns);
+  return std::make_shared<const TrackingImage>(rect_.width(), rect_.height(), std::move(values),
+                                               rect_.valid_mask(), t_ns);
 }
 
 }  // namespace evtrack

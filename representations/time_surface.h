@@ -25,11 +25,11 @@
 namespace evtrack {
 
 struct TimeSurfaceOptions {
-  double decay_s = 0.03;         // paper / ESVO: 30 ms
-  int blur_kernel = 5;           // odd; 1 = no blur (paper: 5x5)
-  double blur_sigma = 0.0;       // <= 0: from the size (OpenCV rule; 5 -> binomial 1 4 6 4 1)
-  std::string polarity = "both"; // both | on | off
-  int median_filter = 0;         // 0 = off, 3 or 5 (reference: 3)
+  double decay_s = 0.03;          // paper / ESVO: 30 ms
+  int blur_kernel = 5;            // odd; 1 = no blur (paper: 5x5)
+  double blur_sigma = 0.0;        // <= 0: from the size (OpenCV rule; 5 -> binomial 1 4 6 4 1)
+  std::string polarity = "both";  // both | on | off
+  int median_filter = 0;          // 0 = off, 3 or 5 (reference: 3)
 
   // Reads the keys above from `r` and calls r.Finish(); throws Error naming
   // file and key on a wrong type or value.

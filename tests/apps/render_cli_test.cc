@@ -1,12 +1,11 @@
 // `evtrack render` end to end on a short built-in sequence.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 namespace evtrack {
@@ -54,7 +53,8 @@ const char* kSeq = "--sequence simu_office_planar --duration 0.3";
 TEST(AppsRender, WritesBothPngsAtTheRectifiedResolution) {
   const std::string d = Fresh("apps_render");
   for (const std::string rep : {"ts", "em"}) {
-    const CliRun r = Evtrack(std::string("render ") + kSeq + " --rep " + rep + " --t 0.25 --out " + d + " --json");
+    const CliRun r =
+        Evtrack(std::string("render ") + kSeq + " --rep " + rep + " --t 0.25 --out " + d + " --json");
     ASSERT_EQ(r.code, 0) << r.out;
     const nlohmann::json j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
     EXPECT_EQ(j["positive"], d + "/" + rep + "_0.25.png");

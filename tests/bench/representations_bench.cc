@@ -2,9 +2,9 @@
 //   bench_representations --benchmark_filter=. --benchmark_min_time=0.5
 // Targets (issue 4): TS tracking image (TS + 5x5 blur + negative) < 1 ms per
 // frame on one core; EM of 4000 events + blur < 0.3 ms.
-#include <random>
-
 #include <benchmark/benchmark.h>
+
+#include <random>
 
 #include "core/camera.h"
 #include "core/time.h"

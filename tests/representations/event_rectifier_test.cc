@@ -1,8 +1,8 @@
 #include "representations/event_rectifier.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "core/time.h"
 #include "representations/event_map.h"
@@ -22,8 +22,8 @@ TEST(EventRectifier, KnownRawPixelLandsWhereTheRigSays) {
       for (int x = 5; x < 346; x += 31) {
         const Eigen::Vector2d r = rig.RectifyPixel(side, Eigen::Vector2d(x, y));
         const int32_t idx = rect.Index(x, y);
-        const bool inside = r.x() >= 0 && r.y() >= 0 && r.x() <= rig.rectified.width - 1 &&
-                            r.y() <= rig.rectified.height - 1;
+        const bool inside =
+            r.x() >= 0 && r.y() >= 0 && r.x() <= rig.rectified.width - 1 && r.y() <= rig.rectified.height - 1;
         if (!inside) {
           EXPECT_EQ(idx, -1);
           continue;

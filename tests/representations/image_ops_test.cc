@@ -1,9 +1,9 @@
 #include "representations/image_ops.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numeric>
-
-#include <gtest/gtest.h>
 
 namespace evtrack {
 namespace {

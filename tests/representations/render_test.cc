@@ -1,9 +1,9 @@
 #include "representations/render.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
-
-#include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/time.h"
@@ -19,7 +19,8 @@ class LineSequence : public Sequence {
   explicit LineSequence(int64_t t0) : t0_(t0), rig_(test::SmallRig(40, 30)) {
     for (int k = 0; k < 200; ++k)
       for (int y = 5; y < 25; ++y)
-        events_.Append(static_cast<uint16_t>(5 + k / 10), static_cast<uint16_t>(y), t0_ + k * kNsPerMs, k % 2);
+        events_.Append(static_cast<uint16_t>(5 + k / 10), static_cast<uint16_t>(y), t0_ + k * kNsPerMs,
+                       k % 2);
   }
   std::string name() const override { return "line"; }
   std::string format() const override { return "memory"; }

@@ -1,10 +1,9 @@
-#include "representations/representation.h"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "core/status.h"
 #include "representations/event_map.h"
+#include "representations/representation.h"
 #include "representations/time_surface.h"
 #include "tests/representations/test_util.h"
 
@@ -75,7 +74,8 @@ TEST(RepresentationFactory, RejectsRigWithoutRectifiedCamera) {
 // A third representation is one class + one registration.
 class CountImage : public Representation {
  public:
-  explicit CountImage(const StereoRig& rig) : w_(rig.rectified.width), h_(rig.rectified.height), count_(w_ * h_) {}
+  explicit CountImage(const StereoRig& rig)
+      : w_(rig.rectified.width), h_(rig.rectified.height), count_(w_ * h_) {}
   std::string name() const override { return "count"; }
   void AddEvents(const EventView& ev) override {
     for (size_t i = 0; i < ev.size; ++i)
@@ -108,9 +108,10 @@ TEST(RepresentationFactory, UserRegisteredRepresentation) {
   EventStream s = test::Stream({{3, 2, 0, 1}, {3, 2, 1, 0}});
   rep->AddEvents(s.All());
   EXPECT_EQ(rep->Build(1)->at(3, 2), 253.f);
-  EXPECT_DEATH(RegisterRepresentation("ts", [](YamlReader*, const StereoRig& rig, CameraSide) {
-                 return std::unique_ptr<Representation>(new CountImage(rig));
-               }),
+  EXPECT_DEATH(RegisterRepresentation("ts",
+                                      [](YamlReader*, const StereoRig& rig, CameraSide) {
+                                        return std::unique_ptr<Representation>(new CountImage(rig));
+                                      }),
                "registered twice");
 }
 

@@ -10,7 +10,9 @@ namespace evtrack {
 namespace test {
 
 // A small pre-rectified rig (raw == rectified).
-inline StereoRig SmallRig(int w = 40, int h = 30) { return StereoRig::Rectified(w, h, 30.0, w / 2.0, h / 2.0, 0.1); }
+inline StereoRig SmallRig(int w = 40, int h = 30) {
+  return StereoRig::Rectified(w, h, 30.0, w / 2.0, h / 2.0, 0.1);
+}
 
 // A DAVIS346-like stereo rig with radtan distortion, rectified by OpenCV.
 inline StereoRig DistortedRig() {

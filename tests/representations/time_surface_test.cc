@@ -1,8 +1,8 @@
 #include "representations/time_surface.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "core/time.h"
 #include "tests/representations/test_util.h"
@@ -82,8 +82,8 @@ TEST(TimeSurface, VeryOldEventsAreExactlyZero) {
   TimeSurface ts(rig, CameraSide::kLeft, NoFilter());
   const EventStream s = Stream({{2, 2, 0, 1}});
   ts.AddEvents(s.All());
-  EXPECT_GT(ts.BuildPositive(SecToNs(0.5))[2 * 40 + 2], 0.f);   // ~16.7 decays: tiny but > 0
-  EXPECT_EQ(ts.BuildPositive(SecToNs(1.0))[2 * 40 + 2], 0.f);   // > 24 decays: cut off
+  EXPECT_GT(ts.BuildPositive(SecToNs(0.5))[2 * 40 + 2], 0.f);  // ~16.7 decays: tiny but > 0
+  EXPECT_EQ(ts.BuildPositive(SecToNs(1.0))[2 * 40 + 2], 0.f);  // > 24 decays: cut off
 }
 
 TEST(TimeSurface, PolarityOptionSelectsEvents) {
@@ -141,7 +141,8 @@ TEST(TimeSurface, MedianFilterRemovesIsolatedEvent) {
   EventStream s;
   s.Append(Event{5, 5, 0, 1});
   for (int dy = -1; dy <= 1; ++dy)
-    for (int dx = -1; dx <= 1; ++dx) s.Append(Event{static_cast<uint16_t>(20 + dx), static_cast<uint16_t>(15 + dy), 0, 1});
+    for (int dx = -1; dx <= 1; ++dx)
+      s.Append(Event{static_cast<uint16_t>(20 + dx), static_cast<uint16_t>(15 + dy), 0, 1});
   ts.AddEvents(s.All());
   const auto img = ts.Build(0);
   EXPECT_EQ(img->at(5, 5), 255.f);

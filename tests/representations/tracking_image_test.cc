@@ -1,9 +1,9 @@
 #include "representations/tracking_image.h"
 
-#include <cmath>
-
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace evtrack {
 namespace {
@@ -13,7 +13,8 @@ std::unique_ptr<TrackingImage> Pattern(int w, int h, std::vector<uint8_t> valid 
   std::vector<float> v(w * h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      v[y * w + x] = static_cast<float>(128 + 60 * std::sin(0.3 * x + 0.1 * y) + 40 * std::cos(0.17 * x * 0.5 - 0.4 * y));
+      v[y * w + x] = static_cast<float>(128 + 60 * std::sin(0.3 * x + 0.1 * y) +
+                                        40 * std::cos(0.17 * x * 0.5 - 0.4 * y));
   return std::make_unique<TrackingImage>(w, h, std::move(v), std::move(valid), 42);
 }
 
@@ -68,8 +69,8 @@ TEST(TrackingImage, OutsideTheMaskOrImageIsInvalid) {
   for (int y = 0; y < h; ++y) valid[y * w + 0] = valid[y * w + 1] = 0;  // left two columns masked
   const auto img = Pattern(w, h, valid);
   EXPECT_FALSE(img->IsValid(0.0, 3.0));
-  EXPECT_FALSE(img->IsValid(1.4, 3.0));   // nearest pixel (1, 3) masked
-  EXPECT_TRUE(img->IsValid(1.6, 3.0));    // nearest pixel (2, 3)
+  EXPECT_FALSE(img->IsValid(1.4, 3.0));  // nearest pixel (1, 3) masked
+  EXPECT_TRUE(img->IsValid(1.6, 3.0));   // nearest pixel (2, 3)
   EXPECT_TRUE(img->IsValid(9.0, 7.0));
   EXPECT_FALSE(img->IsValid(9.01, 3.0));  // beyond the last column
   EXPECT_FALSE(img->IsValid(5.0, -0.01));
