@@ -117,3 +117,33 @@ TEST(RepresentationFactory, UserRegisteredRepresentation) {
 
 }  // namespace
 }  // namespace evtrack
+
+namespace evtrack {
+namespace {
+
+TEST(RepresentationFactory, BuiltImagesAreIndependentOfLaterEvents) {
+  for (const std::string name : {"ts", "em"}) {
+    auto rep = CreateRepresentation(name, nullptr, test::SmallRig());
+    EventStream a = test::Stream({{10, 10, 0, 1}});
+    rep->AddEvents(a.All());
+    const auto first = rep->Build(0);
+    const std::vector<float> before = first->values();
+    EventStream b = test::Stream({{20, 20, 1, 1}});
+    rep->AddEvents(b.All());
+    const auto second = rep->Build(1);
+    EXPECT_EQ(first->values(), before) << name;
+    EXPECT_LT(second->at(20, 20), 255.f) << name;
+    EXPECT_EQ(first->at(20, 20), 255.f) << name;
+    EXPECT_EQ(rep->events_added(), 2u);
+  }
+}
+
+TEST(RepresentationFactory, RightCameraOfMonocularRigIsAnError) {
+  StereoRig rig = test::SmallRig();
+  rig.has_right = false;
+  EXPECT_THROW(CreateRepresentation("ts", nullptr, rig, CameraSide::kRight), Error);
+  EXPECT_NO_THROW(CreateRepresentation("ts", nullptr, rig, CameraSide::kLeft));
+}
+
+}  // namespace
+}  // namespace evtrack
