@@ -102,6 +102,32 @@ void BM_GaussianBlurNegative5x5(benchmark::State& state) {
 }
 BENCHMARK(BM_GaussianBlurNegative5x5)->Unit(benchmark::kMicrosecond);
 
+// One-off cost of creating a TS for a distorted (DAVIS346-like) rig: the
+// rectification lookup table and the validity mask.
+void BM_CreateTimeSurfaceDistortedRig(benchmark::State& state) {
+  StereoRig rig;
+  PinholeCamera c;
+  c.width = kW;
+  c.height = kH;
+  c.fx = 226.38;
+  c.fy = 226.15;
+  c.cx = 173.6;
+  c.cy = 133.7;
+  c.distortion = DistortionModel::kRadTan;
+  c.coeffs = {-0.048, 0.079, -0.0003, 0.0004};
+  rig.left = rig.right = c;
+  rig.T_right_left = SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-0.1, 0, 0));
+  if (!rig.ComputeRectification().ok()) {
+    state.SkipWithError("rectification failed");
+    return;
+  }
+  for (auto _ : state) {
+    TimeSurface ts(rig, CameraSide::kLeft);
+    benchmark::DoNotOptimize(&ts);
+  }
+}
+BENCHMARK(BM_CreateTimeSurfaceDistortedRig)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace evtrack
 
