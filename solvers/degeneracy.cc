@@ -1,6 +1,7 @@
 #include "solvers/degeneracy.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include <Eigen/Eigenvalues>
@@ -42,6 +43,35 @@ DegeneracyAnalyzer::DegeneracyAnalyzer(const DegeneracyOptions& options) : optio
 }
 
 namespace {
+// Ceres' CubicHermiteSpline (Catmull-Rom) on 4 samples at -1, 0, 1, 2.
+inline void Hermite(double p0, double p1, double p2, double p3, double x, double* f, double* dfdx) {
+  const double a = 0.5 * (-p0 + 3.0 * p1 - 3.0 * p2 + p3);
+  const double b = 0.5 * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3);
+  const double c = 0.5 * (-p0 + p2);
+  *f = p1 + x * (c + x * (b + x * a));
+  if (dfdx) *dfdx = c + x * (2.0 * b + 3.0 * a * x);
+}
+
+// The same value and derivatives as TrackingImage::Sample (Ceres'
+// BiCubicInterpolator), evaluated directly on the float grid when the 4x4
+// neighbourhood is inside the image (no border clamping needed); falls back
+// to Sample() otherwise. Saves the generic interpolator's overhead.
+inline void FastSample(const TrackingImage& image, double x, double y, double* v, double* dx, double* dy) {
+  const int c = static_cast<int>(std::floor(x)), r = static_cast<int>(std::floor(y));
+  const int W = image.width();
+  if (c < 1 || r < 1 || c + 2 >= W || r + 2 >= image.height()) {
+    image.Sample(x, y, v, dx, dy);
+    return;
+  }
+  const double fx = x - c, fy = y - r;
+  const float* g = image.values().data() + static_cast<size_t>(r - 1) * W + (c - 1);
+  double f[4], df[4];
+  for (int k = 0; k < 4; ++k, g += W) Hermite(g[0], g[1], g[2], g[3], fx, &f[k], &df[k]);
+  double dummy;
+  Hermite(f[0], f[1], f[2], f[3], fy, v, dy);
+  Hermite(df[0], df[1], df[2], df[3], fy, dx, &dummy);
+}
+
 // Symmetric from upper triangle, smallest eigenvalue (and optionally its vector).
 double LambdaMin(Matrix6d H, Vector6d* v) {
   H.triangularView<Eigen::StrictlyLower>() = H.transpose().triangularView<Eigen::StrictlyLower>();
@@ -69,38 +99,49 @@ DegeneracyResult DegeneracyAnalyzer::Analyze(const TrackingImage& image, const P
   d << 1, 1, 1, 2, 2, 2;
   const Matrix6d D = (d / 255.0).asDiagonal();
   double lambda_esvo = std::numeric_limits<double>::infinity();
-  Matrix6d H_batch = Matrix6d::Zero();
-  Eigen::Matrix<double, 6, 1> j;
+  // Upper triangle of the batch's J^T J, 21 entries, row-major.
+  double hb[21] = {0};
+  double hc[21] = {0};
+  auto to_matrix = [](const double* h, Matrix6d* H) {
+    int k = 0;
+    for (int r = 0; r < 6; ++r)
+      for (int c = r; c < 6; ++c) (*H)(r, c) = (*H)(c, r) = h[k++];
+  };
+  const double fx = cam.fx, fy = cam.fy, cx = cam.cx, cy = cam.cy;
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d p = R * points_ref[i] + t;
     if (p.z() > 1e-9) {
       const double iz = 1.0 / p.z();
-      const double u = cam.fx * p.x() * iz + cam.cx, v = cam.fy * p.y() * iz + cam.cy;
+      const double u = fx * p.x() * iz + cx, v = fy * p.y() * iz + cy;
       if (image.IsValid(u, v)) {
         double val, gx, gy;
-        image.Sample(u, v, &val, &gx, &gy);
-        // a = dI/du * du/dp
-        const Eigen::Vector3d a(gx * cam.fx * iz, gy * cam.fy * iz,
-                                -(gx * cam.fx * p.x() + gy * cam.fy * p.y()) * iz * iz);
-        j.head<3>() = a;
-        j.tail<3>() = p.cross(a);
-        H_batch.triangularView<Eigen::Upper>() += j * j.transpose();
+        FastSample(image, u, v, &val, &gx, &gy);
+        if (val > 255.0) gx = gy = 0.0;  // clamped like the cost (Catmull-Rom overshoot)
+        // a = dI/du * du/dp; rotation part p x a.
+        const double a0 = gx * fx * iz, a1 = gy * fy * iz, a2 = -(a0 * p.x() + a1 * p.y()) * iz;
+        const double j[6] = {a0, a1, a2, p.y() * a2 - p.z() * a1, p.z() * a0 - p.x() * a2, p.x() * a1 - p.y() * a0};
+        int k = 0;
+        for (int r = 0; r < 6; ++r)
+          for (int c = r; c < 6; ++c) hb[k++] += j[r] * j[c];
         ++out.points_valid;
       }
     }
     const bool batch_end = (i + 1 <= esvo_end) && ((i + 1) % bs == 0 || i + 1 == esvo_end);
     if (batch_end || i + 1 == n) {
       if (i + 1 <= esvo_end) {
-        const Matrix6d He = D * H_batch.selfadjointView<Eigen::Upper>() * D;
+        Matrix6d H;
+        to_matrix(hb, &H);
+        const Matrix6d He = D * H * D;
         lambda_esvo = std::min(lambda_esvo, LambdaMin(He, nullptr));
       }
-      out.H_canonical.triangularView<Eigen::Upper>() += H_batch;
-      H_batch.setZero();
+      for (int k = 0; k < 21; ++k) {
+        hc[k] += hb[k];
+        hb[k] = 0.0;
+      }
     }
   }
+  to_matrix(hc, &out.H_canonical);
   out.lambda_canonical = LambdaMin(out.H_canonical, &out.eigenvector_canonical);
-  out.H_canonical.triangularView<Eigen::StrictlyLower>() =
-      out.H_canonical.transpose().triangularView<Eigen::StrictlyLower>();
   out.lambda_esvo = n == 0 ? 0.0 : lambda_esvo;
   out.esvo_batches = n == 0 ? 0 : batches;
   return out;
