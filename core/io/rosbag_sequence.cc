@@ -28,6 +28,7 @@ class BagEventSource : public EventSource {
       : cursor_(std::move(cursor)), width_(width), height_(height) {}
 
   Status ReadUntil(int64_t t_end_ns, EventStream* out) override {
+    const size_t out0 = out->size();
     // Fast path (no copy): with nothing pending, messages are decoded straight
     // into *out; only the tail of the last one (t >= t_end) is kept back.
     while (!cursor_done_ && head_ == pending_.size() && !unsorted_) {
@@ -43,9 +44,9 @@ class BagEventSource : public EventSource {
       EVTRACK_RETURN_IF_ERROR(Decode(m, out));
       const auto& t = out->t_ns();
       if (before > 0 && out->size() > before && t[before] < t[before - 1]) {
-        // Overlaps what this call already delivered: sort those together.
-        pending_.Append(out->SliceIndex(before, out->size()));
-        TruncateTo(out, before);
+        // Overlaps what this call decoded before: sort all of it together.
+        pending_.Append(out->SliceIndex(out0, out->size()));
+        TruncateTo(out, out0);
         unsorted_ = true;
         break;
       }
@@ -97,8 +98,14 @@ class BagEventSource : public EventSource {
  private:
   static void TruncateTo(EventStream* s, size_t n) { s->Truncate(n); }
 
-  // Decodes one message, appending to *dst.
+  // Decodes one message, appending to *dst (nothing on error).
   Status Decode(const BagMessage& m, EventStream* dst) {
+    const size_t n0 = dst->size();
+    const Status s = DecodeInto(m, dst);
+    if (!s.ok()) dst->Truncate(n0);
+    return s;
+  }
+  Status DecodeInto(const BagMessage& m, EventStream* dst) {
     EventStream& pending_ = *dst;  // (named as the buffer it usually is)
     const size_t before = pending_.size();
     uint32_t w = width_, h = height_;

@@ -7,7 +7,9 @@
 // (evt3); when the configured topic is absent, the event topic whose name
 // contains "left" (resp. "right"), or the only event topic (then monocular).
 // Each EventSource streams the bag chunk by chunk; events outside the sensor
-// (width x height) are an error naming the message.
+// (width x height) are an error naming the message. Messages of one topic
+// that overlap in time are merged in time order within a ReadUntil call (an
+// event older than an earlier call's t_end is delivered late, not dropped).
 // Calibration: the config's (inline or file), else the CameraInfo topics
 // (first message of each; R and P used as the rectification), else none:
 // the rig then has only the sensor size (fx = 0, rig().Check() fails) and

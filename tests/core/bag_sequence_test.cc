@@ -303,6 +303,40 @@ TEST(BagSequence, EventOutsideTheSensorIsAnErrorNamingTheMessage) {
   EXPECT_NE(s.message().find(path + ": chunk at byte 4109, message at offset"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("event 1 at (x 240, y 10) is outside the 240 x 180 sensor"), std::string::npos)
       << s.message();
+  EXPECT_EQ(out.size(), 0u);  // nothing of the bad message is delivered
+}
+
+}  // namespace
+}  // namespace evtrack
+
+namespace evtrack {
+namespace {
+
+TEST(BagSequence, OverlappingMessagesAreMergedInTimeOrder) {
+  const std::string path = TempPath("overlap.bag");
+  BagWriter bw;
+  ASSERT_TRUE(bw.Open(path, "none").ok());
+  const uint32_t c = bw.AddConnection("/davis/left/events", "dvs_msgs/EventArray");
+  for (int k = 0; k < 2; ++k) {
+    EventStream ev;
+    for (int i = 0; i < 3; ++i) ev.Append(i, k, 1000 * (2 * i + 1 + k), k);
+    std::vector<uint8_t> m;
+    EncodeEventArray(RosHeader(), 240, 180, ev.All(), &m);
+    ASSERT_TRUE(bw.Write(c, 10000 + k, m).ok());
+  }
+  ASSERT_TRUE(bw.Close().ok());
+  std::unique_ptr<Sequence> seq;
+  ASSERT_TRUE(OpenBagSequence(path, DatasetConfig(), &seq).ok());
+  std::unique_ptr<EventSource> src;
+  ASSERT_TRUE(seq->OpenEvents(CameraSide::kLeft, &src).ok());
+  EventStream out;
+  ASSERT_TRUE(src->ReadUntil(INT64_MAX, &out).ok());
+  ASSERT_EQ(out.size(), 6u);
+  for (size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(out[i].t_ns, 1000 * static_cast<int64_t>(i + 1));
+    EXPECT_EQ(out[i].y, i % 2);
+  }
+  EXPECT_TRUE(src->Done());
 }
 
 }  // namespace
