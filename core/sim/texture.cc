@@ -123,13 +123,14 @@ class ValueNoise {
 }  // namespace
 
 MipTexture::MipTexture(int width, int height, std::vector<float> level0) {
-  levels_.push_back({width, height, std::move(level0)});
+  levels_.push_back({width, height, std::move(level0), 1.0f});
   while (levels_.back().w > 1 || levels_.back().h > 1) {
     const Level& p = levels_.back();
     Level n;
     n.w = std::max(1, p.w / 2);
     n.h = std::max(1, p.h / 2);
     n.data.resize(size_t(n.w) * n.h);
+    n.scale = 1.0f / static_cast<float>(1 << levels_.size());
     for (int y = 0; y < n.h; ++y)
       for (int x = 0; x < n.w; ++x) {
         const int x0 = std::min(2 * x, p.w - 1), x1 = std::min(2 * x + 1, p.w - 1);
@@ -139,17 +140,6 @@ MipTexture::MipTexture(int width, int height, std::vector<float> level0) {
       }
     levels_.push_back(std::move(n));
   }
-}
-
-float MipTexture::Sample(float u, float v, float lod) const {
-  if (!(lod > 0.0f)) return SampleLevel(u, v, 0);
-  const int last = num_levels() - 1;
-  const int l0 = std::min(static_cast<int>(lod), last);
-  if (l0 >= last) return SampleLevel(u, v, last);
-  const float a = lod - static_cast<float>(l0);
-  const float s0 = SampleLevel(u, v, l0);
-  const float s1 = SampleLevel(u, v, l0 + 1);
-  return s0 + a * (s1 - s0);
 }
 
 MipTexture MakeOfficeTexture(uint64_t seed, int w, int h, double tpm) {

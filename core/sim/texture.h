@@ -24,7 +24,7 @@ class MipTexture {
   int height() const { return levels_.empty() ? 0 : levels_[0].h; }
   int num_levels() const { return static_cast<int>(levels_.size()); }
   // lod = log2(texels per screen pixel) (<= 0: level 0, bilinear).
-  float Sample(float u, float v, float lod) const;
+  inline float Sample(float u, float v, float lod) const;
   // Bilinear sample of one level (u, v in level-0 texels).
   inline float SampleLevel(float u, float v, int level) const;
   float Texel(int level, int x, int y) const { return levels_[level].data[size_t(y) * levels_[level].w + x]; }
@@ -33,13 +33,14 @@ class MipTexture {
   struct Level {
     int w = 0, h = 0;
     std::vector<float> data;
+    float scale = 1;  // level texels per level-0 texel
   };
   std::vector<Level> levels_;
 };
 
 inline float MipTexture::SampleLevel(float u, float v, int level) const {
   const Level& L = levels_[level];
-  const float scale = 1.0f / static_cast<float>(1 << level);
+  const float scale = L.scale;
   // Clamp to the edge first so that the integer conversion below is a floor.
   const float x = std::min(std::max(u * scale - 0.5f, 0.0f), static_cast<float>(L.w - 1));
   const float y = std::min(std::max(v * scale - 0.5f, 0.0f), static_cast<float>(L.h - 1));
@@ -51,6 +52,17 @@ inline float MipTexture::SampleLevel(float u, float v, int level) const {
   const float a = r0[x0] + ax * (r0[x1] - r0[x0]);
   const float b = r1[x0] + ax * (r1[x1] - r1[x0]);
   return a + ay * (b - a);
+}
+
+inline float MipTexture::Sample(float u, float v, float lod) const {
+  if (!(lod > 0.0f)) return SampleLevel(u, v, 0);
+  const int last = num_levels() - 1;
+  const int l0 = std::min(static_cast<int>(lod), last);
+  if (l0 >= last) return SampleLevel(u, v, last);
+  const float a = lod - static_cast<float>(l0);
+  const float s0 = SampleLevel(u, v, l0);
+  const float s1 = SampleLevel(u, v, l0 + 1);
+  return s0 + a * (s1 - s0);
 }
 
 // "office": mid-grey wall with many high-contrast rectangles, frames and
