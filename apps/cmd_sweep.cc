@@ -67,7 +67,8 @@ int Report(const SweepConfig& config, const std::string& out_dir, const SweepRun
            const SweepSummary* summary) {
   std::vector<RunResult> results;
   size_t missing = 0;
-  Status s = CollectResults(config, out_dir, &results, &missing);
+  Status s = summary ? CollectResults(summary->jobs, out_dir, &results, &missing)
+                     : CollectResults(config, out_dir, &results, &missing);
   if (!s.ok()) return Fail("sweep", s.message());
   const SweepTables tables = BuildTables(config, results);
   s = WriteTables(tables, out_dir);

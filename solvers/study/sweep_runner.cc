@@ -347,6 +347,7 @@ Status RunSweep(const SweepConfig& c, const SweepRunOptions& o, SweepSummary* su
     bar.Update(static_cast<int64_t>(done));
   }
   bar.Finish();
+  sum.jobs = jobs;
   *summary = sum;
   return Status::Ok();
 }
@@ -375,9 +376,14 @@ Status RunSingleJob(const SweepConfig& c, const SweepRunOptions& o, size_t job_i
 
 Status CollectResults(const SweepConfig& c, const std::string& out_dir, std::vector<RunResult>* results,
                       size_t* missing) {
+  return CollectResults(ExpandJobs(c), out_dir, results, missing);
+}
+
+Status CollectResults(const std::vector<SweepJob>& jobs, const std::string& out_dir, std::vector<RunResult>* results,
+                      size_t* missing) {
   results->clear();
   *missing = 0;
-  for (const SweepJob& j : ExpandJobs(c)) {
+  for (const SweepJob& j : jobs) {
     RunResult r;
     if (IsJobDone(out_dir, j, &r)) {
       results->push_back(r);

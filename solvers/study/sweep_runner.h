@@ -54,6 +54,9 @@ struct SweepSummary {
   size_t ran = 0;      // finished now
   size_t errors = 0;   // process failures (not results)
   std::vector<std::string> error_messages;
+  // The matrix as expanded when the sweep started (tracker configs read
+  // then): tables of this sweep are built from exactly these jobs.
+  std::vector<SweepJob> jobs;
 };
 
 // The argv of one run (tracker_command + the track CLI contract).
@@ -73,6 +76,9 @@ Status RunSingleJob(const SweepConfig& config, const SweepRunOptions& options, s
 
 // Results of every finished job (in job order); *missing = jobs without one.
 Status CollectResults(const SweepConfig& config, const std::string& out_dir, std::vector<RunResult>* results,
+                      size_t* missing);
+// The same over a given job list (e.g. SweepSummary::jobs).
+Status CollectResults(const std::vector<SweepJob>& jobs, const std::string& out_dir, std::vector<RunResult>* results,
                       size_t* missing);
 
 // Writes OUT/jobs.txt (one shell command per job: `parallel -j N < jobs.txt`)

@@ -1,4 +1,6 @@
 // `evtrack eval` end to end: JSON keys and values on known inputs, refusals.
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -32,7 +34,7 @@ CmdResult RunCmd(const std::string& cmd, bool merge_stderr = false) {
 }
 
 std::string Dir() {
-  const std::string d = ::testing::TempDir() + "/evtrack_apps_eval";
+  const std::string d = ::testing::TempDir() + "/evtrack_apps_eval_" + std::to_string(getpid());
   std::filesystem::create_directories(d);
   return d;
 }
