@@ -1,5 +1,7 @@
 #include "solvers/degeneracy.h"
 
+#include "solvers/fast_sample.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -43,35 +45,6 @@ DegeneracyAnalyzer::DegeneracyAnalyzer(const DegeneracyOptions& options) : optio
 }
 
 namespace {
-// Ceres' CubicHermiteSpline (Catmull-Rom) on 4 samples at -1, 0, 1, 2.
-inline void Hermite(double p0, double p1, double p2, double p3, double x, double* f, double* dfdx) {
-  const double a = 0.5 * (-p0 + 3.0 * p1 - 3.0 * p2 + p3);
-  const double b = 0.5 * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3);
-  const double c = 0.5 * (-p0 + p2);
-  *f = p1 + x * (c + x * (b + x * a));
-  if (dfdx) *dfdx = c + x * (2.0 * b + 3.0 * a * x);
-}
-
-// The same value and derivatives as TrackingImage::Sample (Ceres'
-// BiCubicInterpolator), evaluated directly on the float grid when the 4x4
-// neighbourhood is inside the image (no border clamping needed); falls back
-// to Sample() otherwise. Saves the generic interpolator's overhead.
-inline void FastSample(const TrackingImage& image, double x, double y, double* v, double* dx, double* dy) {
-  const int c = static_cast<int>(std::floor(x)), r = static_cast<int>(std::floor(y));
-  const int W = image.width();
-  if (c < 1 || r < 1 || c + 2 >= W || r + 2 >= image.height()) {
-    image.Sample(x, y, v, dx, dy);
-    return;
-  }
-  const double fx = x - c, fy = y - r;
-  const float* g = image.values().data() + static_cast<size_t>(r - 1) * W + (c - 1);
-  double f[4], df[4];
-  for (int k = 0; k < 4; ++k, g += W) Hermite(g[0], g[1], g[2], g[3], fx, &f[k], &df[k]);
-  double dummy;
-  Hermite(f[0], f[1], f[2], f[3], fy, v, dy);
-  Hermite(df[0], df[1], df[2], df[3], fy, dx, &dummy);
-}
-
 // Symmetric from upper triangle, smallest eigenvalue (and optionally its vector).
 double LambdaMin(Matrix6d H, Vector6d* v) {
   H.triangularView<Eigen::StrictlyLower>() = H.transpose().triangularView<Eigen::StrictlyLower>();
@@ -115,7 +88,7 @@ DegeneracyResult DegeneracyAnalyzer::Analyze(const TrackingImage& image, const P
       const double u = fx * p.x() * iz + cx, v = fy * p.y() * iz + cy;
       if (image.IsValid(u, v)) {
         double val, gx, gy;
-        FastSample(image, u, v, &val, &gx, &gy);
+        internal::FastSample(image, u, v, &val, &gx, &gy);
         if (val > 255.0) gx = gy = 0.0;  // clamped like the cost (Catmull-Rom overshoot)
         // a = dI/du * du/dp; rotation part p x a.
         const double a0 = gx * fx * iz, a1 = gy * fy * iz, a2 = -(a0 * p.x() + a1 * p.y()) * iz;

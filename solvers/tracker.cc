@@ -10,6 +10,7 @@
 
 #include "costs/alignment_cost.h"
 #include "costs/robust_loss.h"
+#include "solvers/fast_sample.h"
 
 namespace evtrack {
 
@@ -138,8 +139,8 @@ void CountValidInliers(const TrackingImage& image, const PinholeCamera& cam,
     double u, v;
     if (!Project(cam, R * p_ref + t, &u, &v) || !image.IsValid(u, v)) continue;
     ++*valid;
-    double r;
-    image.Sample(u, v, &r, nullptr, nullptr);
+    double r, gx, gy;
+    internal::FastSample(image, u, v, &r, &gx, &gy);
     if (std::abs(std::min(r, kBlankResidual)) <= inlier_residual) ++*inliers;
   }
 }

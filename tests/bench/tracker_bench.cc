@@ -64,7 +64,9 @@ void BM_TrackFrameAnalytic(benchmark::State& s) { TrackFrame(s, false, "cayley",
 void BM_TrackFrameAutodiff(benchmark::State& s) { TrackFrame(s, true, "cayley", 50); }
 void BM_TrackFrameAnalyticSe3(benchmark::State& s) { TrackFrame(s, false, "se3", 50); }
 void BM_TrackFrameAnalyticOneBlockPerPoint(benchmark::State& s) { TrackFrame(s, false, "cayley", 1); }
+void BM_TrackFramePointsPerBlock(benchmark::State& s) { TrackFrame(s, false, "cayley", static_cast<int>(s.range(0))); }
 BENCHMARK(BM_TrackFrameAnalytic)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackFramePointsPerBlock)->Arg(20)->Arg(100)->Arg(250)->Arg(500)->Arg(2000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrackFrameAutodiff)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrackFrameAnalyticSe3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrackFrameAnalyticOneBlockPerPoint)->Unit(benchmark::kMillisecond);

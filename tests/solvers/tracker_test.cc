@@ -42,6 +42,10 @@ TEST_P(TrackerParam, RecoversThreePixelPerturbationOnRenderedImage) {
   const auto img = test_scene::RenderNegative(cam, pts, kTrue, 2.0);
   TrackerOptions o;
   o.parameterization = GetParam();
+  // Converge fully: this checks the basin and the precision, not the
+  // per-frame budget (a 100 Hz frame starts well under 1 px away).
+  o.max_iterations = 20;
+  o.function_tolerance = 1e-6;
   const Tracker tracker(o);
   const SemiDenseMap map = MapOf(pts);
   const SE3 T_world_true = kTrue.inverse();
@@ -238,6 +242,8 @@ TEST(Tracker, DenseQrGivesTheSameAnswer) {
   const auto img = test_scene::RenderNegative(cam, pts, kTrue, 2.0);
   TrackerOptions o;
   o.linear_solver = "dense_qr";
+  o.max_iterations = 20;
+  o.function_tolerance = 1e-6;
   SE3 T;
   const TrackResult r = Tracker(o).Track(*img, MapOf(pts), (Perturbation() * kTrue).inverse(), cam, 2, &T);
   ASSERT_TRUE(r.ok) << r.lost_reason;
