@@ -57,6 +57,7 @@ int RunSimulate(const std::vector<std::string>& args) {
   sim::SimulatorOptions o;
   s = BuiltinSimulatorOptions(FLAGS_sequence, FLAGS_duration, FLAGS_seed, &o);
   if (!s.ok()) return Fail("simulate", s.message());
+  spec.hover = sim::HoverTimingForDuration(o.duration_s);
   if (!SafeToWrite(FLAGS_out))
     return Fail("simulate", FLAGS_out + ": exists and is neither empty nor a sequence folder; refusing to write into it");
   s = MakeDirs(FLAGS_out);

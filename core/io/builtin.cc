@@ -99,6 +99,7 @@ Status EnsureBuiltinSequence(const std::string& name, double duration_s, int64_t
   EVTRACK_RETURN_IF_ERROR(BuiltinSequenceSpec(name, &spec));
   sim::SimulatorOptions o;
   EVTRACK_RETURN_IF_ERROR(BuiltinSimulatorOptions(name, duration_s, seed, &o));
+  spec.hover = sim::HoverTimingForDuration(o.duration_s);
   const std::string root = BuiltinCacheRoot();
   const std::string key = name + "-seed" + std::to_string(o.seed) + "-dur" + FormatDuration(o.duration_s);
   *folder = root + "/" + key;

@@ -12,7 +12,8 @@
 // seconds, "%g"): written to a temporary sibling folder and renamed into place,
 // under an exclusive lock file (NAME-seedS-durD.lock) so parallel processes
 // generate it once and never see half a sequence. The sequence then opens
-// as an "evtrack" folder (evtrack_format.h).
+// as an "evtrack" folder (evtrack_format.h). Sequences start at the epoch-like
+// stamp 1600000000 s (sim::SimulatorOptions::t_begin_ns).
 #include <string>
 #include <vector>
 
@@ -26,7 +27,10 @@ constexpr int64_t kBuiltinDefaultSeed = 1;
 
 std::vector<std::string> BuiltinSequenceNames();
 bool IsBuiltinSequenceName(const std::string& name);
-// The scene / motion of a catalogue name (error lists the names).
+// The scene / motion of a catalogue name (error lists the names). The hover
+// timeline is the 10 s one; callers set spec->hover =
+// sim::HoverTimingForDuration(duration) (as EnsureBuiltinSequence and
+// `evtrack simulate` do).
 Status BuiltinSequenceSpec(const std::string& name, sim::SimulationSpec* spec);
 // Simulator options of a catalogue entry for duration / seed (<= 0 / < 0: defaults).
 Status BuiltinSimulatorOptions(const std::string& name, double duration_s, int64_t seed,

@@ -1,5 +1,6 @@
 #include "core/sim/motion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -95,6 +96,18 @@ class HoverMotion : public Motion {
 };
 
 }  // namespace
+
+HoverTiming HoverTimingForDuration(double d) {
+  HoverTiming h;
+  if (d >= 5.0) return h;
+  const double r = std::min(0.3, 0.1 * d);
+  const double hover = std::min(2.0, std::max(0.4 * d, d - 2 * r - 0.8));
+  const double m = (d - hover - 2 * r) / 2;
+  h.hover_start_s = m;
+  h.ramp_s = r;
+  h.hover_end_s = m + r + hover;
+  return h;
+}
 
 std::unique_ptr<Motion> MakeMotion(MotionKind kind, uint64_t seed, double wall_z, const HoverTiming& hover) {
   (void)wall_z;  // amplitudes are chosen for walls at 2-3 m

@@ -40,6 +40,11 @@ struct HoverTiming {
   double hover_end_s = 3.8;    // end of the full stop (speed-up starts)
 };
 
+// The hover timeline used for a sequence of `duration_s`: the defaults above
+// for >= 5 s; shorter sequences keep >= 0.4 s of motion on each side and a
+// hover of min(2 s, duration - 2 ramps - 0.8 s) (>= 1.5 s from 2.9 s on).
+HoverTiming HoverTimingForDuration(double duration_s);
+
 std::unique_ptr<Motion> MakeMotion(MotionKind kind, uint64_t seed, double wall_z,
                                    const HoverTiming& hover = HoverTiming());
 

@@ -171,6 +171,18 @@ TEST(SimMotion, CatalogueMotionsHaveTheirSpeedsAndKeepTheWallInView) {
   }
 }
 
+TEST(SimMotion, ShortHoverSequencesStillHoverLongEnough) {
+  for (double d : {2.0, 2.9, 3.0, 4.0, 4.99, 5.0, 10.0}) {
+    const HoverTiming h = HoverTimingForDuration(d);
+    const double hover = h.hover_end_s - (h.hover_start_s + h.ramp_s);
+    EXPECT_GE(h.hover_start_s, 0.4 - 1e-9) << d;                    // moves first
+    EXPECT_LE(h.hover_end_s + h.ramp_s + 0.4, d + 1e-9) << d;       // and moves again
+    if (d >= 2.9) {
+      EXPECT_GE(hover, 1.5 - 1e-9) << d;
+    }
+  }
+}
+
 TEST(SimMotion, HoverStopsExceptForASmallJitter) {
   HoverTiming h;
   EXPECT_GE(h.hover_end_s - (h.hover_start_s + h.ramp_s), 1.5);
