@@ -113,6 +113,34 @@ TEST(TrackCli, SameSeedGivesTheSameTrajectoryByteForByte) {
   EXPECT_EQ(strip(Slurp(a + "/frames.csv")), strip(Slurp(b + "/frames.csv")));
 }
 
+TEST(TrackCli, LostFramesAreRecordedNotWrittenAndTrackingResumesAtTheNextMapRefresh) {
+  const std::string out = Dir("lost");
+  fs::create_directories(out);
+  // Every solve moves more than 0.01 mm: each attempt is an implausible jump.
+  std::ifstream in(kCfg + "ts.yaml");
+  std::stringstream cfg;
+  std::string line;
+  while (std::getline(in, line)) cfg << (line.find("max_jump_m:") != std::string::npos ? "  max_jump_m: 0.00001" : line) << "\n";
+  std::ofstream(out + "/lost.yaml") << cfg.str();
+  const CliResult r = Track("--config " + out + "/lost.yaml --duration 1 --end 0.5 --out " + out + "/o");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(Slurp(out + "/o/run.json"));
+  EXPECT_EQ(j["lost_frames"], j["frames"]);
+  EXPECT_EQ(j["tracked_frames"], 0);
+  std::ifstream csv(out + "/o/frames.csv");
+  std::getline(csv, line);
+  int attempts = 0, waiting = 0;
+  while (std::getline(csv, line)) {
+    if (line.find("implausible jump") != std::string::npos) ++attempts;
+    if (line.find("waiting for a map refresh") != std::string::npos) ++waiting;
+  }
+  // 20 Hz map refreshes and 100 Hz frames: one new attempt per refresh,
+  // the 4 frames in between wait.
+  EXPECT_GE(attempts, 8);
+  EXPECT_LE(attempts, 11);
+  EXPECT_NEAR(waiting, 4 * attempts, 5);
+}
+
 TEST(TrackCli, BadInputsFailWithAClearMessage) {
   const std::string out = Dir("bad");
   fs::create_directories(out);
