@@ -86,6 +86,27 @@ TEST(StudySweep, ExpandsTheMatrixWithOverridesAndLambdaAxis) {
   EXPECT_EQ(ExpandJobs(c)[3].key, jobs[3].key);
 }
 
+TEST(StudySweep, TrialsVaryTrackerSeedAndOptionallySequenceSeedInTheTrackCommand) {
+  const Fixture f = MakeFixture("seeds");
+  SweepConfig c = TinyConfig(f, "  - {name: A, config: a.yaml}\n",
+                             "vary_sequence_seed: true\nsequence_seed: 7\nduration_s: 2.5\nsnapshot_at_s: [0.5, 1]\n");
+  const std::vector<SweepJob> jobs = ExpandJobs(c);
+  ASSERT_EQ(jobs.size(), 2u);
+  EXPECT_EQ(jobs[0].sequence_seed, 7);
+  EXPECT_EQ(jobs[1].sequence_seed, 8);
+  SweepRunOptions o = Options(f);
+  o.tracker_command = {"evtrack", "track"};
+  const std::vector<std::string> argv = TrackCommand(c, o, jobs[0], "/r");
+  EXPECT_THAT(argv, ::testing::ElementsAre("evtrack", "track", "--config", "/r/config.yaml", "--sequence", f.gt_path,
+                                           "--seed", "1", "--duration", "2.5", "--sequence-seed", "7",
+                                           "--snapshot-at", "0.5,1", "--out", "/r"));
+  // Only trial 0 takes snapshots.
+  EXPECT_THAT(TrackCommand(c, o, jobs[1], "/r"), ::testing::Not(::testing::Contains("--snapshot-at")));
+  c.vary_sequence_seed = false;
+  EXPECT_EQ(ExpandJobs(c)[1].sequence_seed, -1);
+  EXPECT_NE(ExpandJobs(c)[1].key, jobs[1].key);
+}
+
 TEST(StudySweep, BadSweepFilesNameFileAndKey) {
   const Fixture f = MakeFixture("badcfg");
   try {
