@@ -1,5 +1,6 @@
 #include "core/io/builtin.h"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <ftw.h>
 #include <sys/file.h>
@@ -10,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <vector>
 
 #include "core/io/evtrack_format.h"
 
@@ -117,6 +119,16 @@ Status EnsureBuiltinSequence(const std::string& name, double duration_s, int64_t
   }
   Status s;
   if (!IsSequenceFolder(*folder)) {
+    // Only the lock holder writes temporary folders: any left over are from a
+    // killed process.
+    if (DIR* d = opendir(root.c_str())) {
+      const std::string prefix = "." + key + ".tmp-";
+      std::vector<std::string> stale;
+      while (dirent* e = readdir(d))
+        if (std::string(e->d_name).rfind(prefix, 0) == 0) stale.push_back(root + "/" + e->d_name);
+      closedir(d);
+      for (const std::string& p : stale) RemoveTree(p);
+    }
     std::string tmpl = root + "/." + key + ".tmp-XXXXXX";
     std::vector<char> buf(tmpl.begin(), tmpl.end());
     buf.push_back('\0');

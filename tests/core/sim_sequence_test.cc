@@ -181,6 +181,9 @@ TEST(SimSequence, BuiltinCacheGeneratesOnceUnderParallelProcesses) {
   const std::string saved = old ? old : "";
   setenv("XDG_CACHE_HOME", cache.c_str(), 1);
   EXPECT_EQ(BuiltinCacheRoot(), cache + "/evtrack/sequences");
+  // A temporary folder left by a killed generator is cleaned up.
+  const std::string stale = cache + "/evtrack/sequences/.simu_checkerboard_planar-seed3-dur0.04.tmp-dead01";
+  fs::create_directories(stale + "/events");
   // Two processes ask for the same missing sequence at once.
   pid_t kids[2];
   for (pid_t& k : kids) {
@@ -208,6 +211,7 @@ TEST(SimSequence, BuiltinCacheGeneratesOnceUnderParallelProcesses) {
     EXPECT_THAT(e.path().filename().string(), ::testing::Not(HasSubstr(".tmp-"))) << "temporary folder left";
   }
   EXPECT_EQ(entries, 2);  // the sequence and its lock file
+  EXPECT_FALSE(fs::exists(stale));
   // Opening by name reuses it.
   SequenceOpenOptions opts;
   opts.duration_s = 0.04;
