@@ -203,10 +203,10 @@ void WriteDsecBlosc(const std::string& path, const EventStream& ev, int64_t t_of
     ms.push_back(i);
   }
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-  const hsize_t chunk = 1024;
+  const hsize_t chunk = std::min<hsize_t>(1024, n);
   H5Pset_chunk(dcpl, 1, &chunk);
   const unsigned cd[7] = {0, 0, 0, 0, 5, 1, 0};
-  ASSERT_GE(H5Pset_filter(dcpl, 32001, H5Z_FLAG_MANDATORY, 7, cd), 0);
+  ASSERT_GE(H5Pset_filter(dcpl, 32001, H5Z_FLAG_OPTIONAL, 7, cd), 0);  // as h5py writes it
   hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   WriteDataset(f, "events/x", H5T_NATIVE_UINT16, H5T_STD_U16LE, {n}, ev.x().data(), dcpl);
   WriteDataset(f, "events/y", H5T_NATIVE_UINT16, H5T_STD_U16LE, {n}, ev.y().data(), dcpl);
@@ -246,8 +246,8 @@ TEST(H5Dsec, BloscCompressedStereoWithCamToCam) {
   std::mt19937 rng(8);
   EventStream l, r;
   const int64_t t_off_us = 49599300523LL;
-  // Structured (compressible) values: Blosc fails on chunks it cannot
-  // compress when the filter is mandatory, as HDF5 then reports at close.
+  // Structured (compressible) values, so that the chunks really go through
+  // Blosc (an optional filter stores incompressible chunks raw).
   for (int i = 0; i < 3000; ++i)
     l.Append((i / 4 + rng() % 2) % 640, (i * 13) % 480, (t_off_us + 3 * i + 1) * 1000, (i / 3) & 1);
   for (int i = 0; i < 2000; ++i)
@@ -256,6 +256,13 @@ TEST(H5Dsec, BloscCompressedStereoWithCamToCam) {
   WriteDsecBlosc(lp, l, t_off_us);
   WriteDsecBlosc(rp, r, t_off_us);
   ASSERT_TRUE(DatasetUsesFilter(lp, "events/x", 32001));
+  {  // ... and the chunks really are compressed (stored smaller than raw).
+    hid_t f = H5Fopen(lp.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t ds = H5Dopen2(f, "events/t", H5P_DEFAULT);
+    EXPECT_LT(H5Dget_storage_size(ds), 3000u * 4u / 2u);
+    H5Dclose(ds);
+    H5Fclose(f);
+  }
   std::ofstream(root + "/calibration/cam_to_cam.yaml")
       << "intrinsics:\n"
          "  cam0: {camera_matrix: [553.469, 553.399, 346.653, 216.521], distortion_coeffs: [-0.0935648, 0.194458, "
@@ -290,6 +297,18 @@ TEST(H5Dsec, BloscCompressedStereoWithCamToCam) {
     ASSERT_EQ(lr[i].polarity, l[i].polarity);
   }
   EXPECT_EQ(ReadAll(*seq, CameraSide::kRight, &s).size(), r.size());
+
+  // A pixel outside the 640 x 480 sensor is an error naming the file and the index.
+  EventStream bad = l;
+  bad.Truncate(100);
+  bad.Append(700, 5, bad.t_back_ns() + 1000, 1);
+  WriteDsecBlosc(lp, bad, t_off_us);
+  ASSERT_TRUE(OpenDsecSequence(lp, DatasetConfig(), &seq).ok());
+  const EventStream got = ReadAll(*seq, CameraSide::kLeft, &s);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find(lp + ": events/x,y index 100: (x 700, y 5) is outside the 640 x 480 sensor"),
+            std::string::npos)
+      << s.message();
 }
 
 TEST(H5Dsec, MissingDatasetsAndMonocular) {
