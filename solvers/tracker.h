@@ -49,7 +49,7 @@ struct TrackerOptions {
   std::string linear_solver = "dense_normal_cholesky";  // | dense_qr
   double function_tolerance = 1e-3;         // Ceres relative cost decrease (ESVO: 1e-3)
   double parameter_tolerance = 1e-6;        // Ceres relative step
-  double initial_trust_region_radius = 100.0; // Ceres LM start: damping 1/radius x diag(J^T J) (Ceres: 1e4)
+  double initial_trust_region_radius = 1e4;  // Ceres LM start (Ceres default; damping 1/radius x diag(J^T J))
   int min_valid_points = 100;
   double max_jump_m = 0.1;                  // per frame, from the initial guess
   double max_jump_deg = 10.0;

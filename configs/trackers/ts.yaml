@@ -28,7 +28,7 @@ tracker:
   linear_solver: dense_normal_cholesky   # | dense_qr
   function_tolerance: 1.0e-3
   parameter_tolerance: 1.0e-6
-  initial_trust_region_radius: 100.0
+  initial_trust_region_radius: 1.0e4
   min_valid_points: 100
   min_inlier_fraction: 0.05
   inlier_residual: 200.0
