@@ -122,6 +122,20 @@ TEST(H5Events, MsToIdxFollowsTheDsecDefinition) {
   fs::remove_all(dir);
 }
 
+TEST(H5Events, EmptyStreamRoundTrips) {
+  const std::string dir = TempDir("empty");
+  ASSERT_TRUE(WriteH5Events(dir + "/e.h5", EventStream(), 1600000000000000LL).ok());
+  std::unique_ptr<H5EventReader> r;
+  ASSERT_TRUE(H5EventReader::Open(dir + "/e.h5", &r).ok());
+  EXPECT_EQ(r->size(), 0u);
+  EXPECT_TRUE(r->Done());
+  EXPECT_EQ(r->t_begin_ns(), 1600000000000000000LL);
+  EventStream out;
+  EXPECT_TRUE(r->ReadUntil(INT64_MAX, &out).ok());
+  EXPECT_TRUE(out.empty());
+  fs::remove_all(dir);
+}
+
 TEST(H5Events, SameInputGivesByteIdenticalFiles) {
   const std::string dir = TempDir("bytes");
   const EventStream ev = RandomEvents(50000, 1600000000000000000LL, 11);
