@@ -1,11 +1,11 @@
 #include "costs/alignment_cost.h"
 
+#include <ceres/sized_cost_function.h>
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
-
-#include <ceres/sized_cost_function.h>
-#include <glog/logging.h>
 
 #include "costs/alignment_cost_internal.h"
 
@@ -27,8 +27,7 @@ struct Spline {
 // TrackingImage::Sample (Ceres' BiCubicInterpolator on the same grid),
 // inlined for the 4x4 neighbourhoods that need no border clamping; equal to
 // it up to rounding (tested in alignment_cost_test.cc). Derivatives may be null.
-void SampleImage(const TrackingImage& image, double x, double y, double* v, double* dv_dx,
-                        double* dv_dy) {
+void SampleImage(const TrackingImage& image, double x, double y, double* v, double* dv_dx, double* dv_dy) {
   const int col = static_cast<int>(std::floor(x));
   const int row = static_cast<int>(std::floor(y));
   const int w = image.width();
@@ -55,7 +54,6 @@ void SampleImage(const TrackingImage& image, double x, double y, double* v, doub
 namespace {
 
 using internal::SampleImage;
-
 
 // Residual of the camera-frame point p and, if dr_dp != null, dr/dp (zero when
 // invalid). Returns false for a point behind the camera / outside the mask.
@@ -94,9 +92,8 @@ inline bool PointResidual(const TrackingImage& image, const PinholeCamera& cam, 
 
 // Residuals of points[0..n) at ambient x, and (if J != null) the n x A
 // row-major ambient Jacobian.
-void EvaluatePoints(const TrackingImage& image, const PinholeCamera& cam,
-                    const PoseParameterization& param, const Eigen::Vector3d* points, int n,
-                    const double* x, double* residuals, double* J) {
+void EvaluatePoints(const TrackingImage& image, const PinholeCamera& cam, const PoseParameterization& param,
+                    const Eigen::Vector3d* points, int n, const double* x, double* residuals, double* J) {
   const int rs = param.rotation_size();
   const int A = rs + 3;
   Eigen::Matrix3d R, dR[4];
@@ -284,9 +281,9 @@ ceres::Solver::Options AlignmentSolverOptions(int max_iterations) {
 }
 
 int AddAlignmentResiduals(const TrackingImage& image, const PinholeCamera& cam,
-                          const std::vector<Eigen::Vector3d>& points_ref,
-                          const PoseParameterization& param, const ceres::LossFunction* loss,
-                          const AlignmentCostOptions& options, double* x, ceres::Problem* problem) {
+                          const std::vector<Eigen::Vector3d>& points_ref, const PoseParameterization& param,
+                          const ceres::LossFunction* loss, const AlignmentCostOptions& options, double* x,
+                          ceres::Problem* problem) {
   std::string why;
   CHECK(options.Check(&why)) << why;
   CHECK(problem != nullptr && x != nullptr);

@@ -16,21 +16,24 @@
 // per block; the block applies `loss` to each point itself exactly as Ceres'
 // Corrector does (same residuals, Jacobians), and attaches a pass-through loss
 // so that the cost Ceres sees is exactly sum_i 0.5 rho(r_i^2). Both give the
-// same iterations, cost and solution (up to summation order).
+// same iterations, cost and solution (up to summation order). With blocks > 1
+// and a loss, Problem::Evaluate(apply_loss_function = false) and
+// Solver::Options::check_gradients are not supported (the loss is inside the
+// block); use EvaluateAlignment() for unweighted residuals.
 //
 // Ownership and lifetime: `image`, `cam`, `points_ref`, `param`, `loss` and `x`
 // must outlive the problem. The problem takes ownership of the cost functions
 // and must NOT take ownership of losses or manifolds: create it with
 // AlignmentProblemOptions() (or set loss_function_ownership and
 // manifold_ownership to DO_NOT_TAKE_OWNERSHIP yourself).
-#include <cstdint>
-#include <string>
-#include <vector>
-
-#include <Eigen/Core>
 #include <ceres/loss_function.h>
 #include <ceres/problem.h>
 #include <ceres/solver.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
 
 #include "core/camera.h"
 #include "core/geometry.h"
@@ -45,7 +48,9 @@ inline constexpr double kMinDepth = 1e-3;  // metres
 struct AlignmentCostOptions {
   // 1 = one residual block per point (Ceres applies the loss); > 1: blocks of
   // that many points apply the loss per point themselves. Default from
-  // bench_costs (see tests/bench/costs_bench.cc).
+  // bench_costs (2000 points, 10 LM iterations, analytic, Huber): 1.9 ms CPU
+  // with 50 per block vs 5.3 ms with 1 per block; 100 / 300 per block are
+  // within noise of 50.
   int points_per_block = 50;
   bool autodiff = false;  // the autodiff twin (tests, benchmarks)
   bool Check(std::string* why) const;
@@ -64,9 +69,9 @@ ceres::Solver::Options AlignmentSolverOptions(int max_iterations);
 // null (plain least squares). Returns the number of residual blocks added.
 // CHECK-fails on invalid options (programmer error; validate with Check()).
 int AddAlignmentResiduals(const TrackingImage& image, const PinholeCamera& cam,
-                          const std::vector<Eigen::Vector3d>& points_ref,
-                          const PoseParameterization& param, const ceres::LossFunction* loss,
-                          const AlignmentCostOptions& options, double* x, ceres::Problem* problem);
+                          const std::vector<Eigen::Vector3d>& points_ref, const PoseParameterization& param,
+                          const ceres::LossFunction* loss, const AlignmentCostOptions& options, double* x,
+                          ceres::Problem* problem);
 
 // Unweighted residuals (N) and the N x 6 Jacobian in the CANONICAL tangent at
 // T_cur_ref (left perturbation, xi = [rho; phi]; no loss), for the degeneracy

@@ -41,8 +41,7 @@ void RotationOf(RotationKind kind, const T* x, T* R) {
       return;
     }
     case RotationKind::kEuler: {  // Rz(yaw) Ry(pitch) Rx(roll)
-      const T cr = cos(x[0]), sr = sin(x[0]), cp = cos(x[1]), sp = sin(x[1]), cy = cos(x[2]),
-              sy = sin(x[2]);
+      const T cr = cos(x[0]), sr = sin(x[0]), cp = cos(x[1]), sp = sin(x[1]), cy = cos(x[2]), sy = sin(x[2]);
       R[0] = cy * cp;
       R[1] = cy * sp * sr - sy * cr;
       R[2] = cy * sp * cr + sy * sr;
@@ -125,7 +124,8 @@ ceres::CostFunction* CreateAutodiffAlignmentCost(const TrackingImage& image, con
                                                  const Eigen::Vector3d* points, int n,
                                                  const PoseParameterization& param) {
   auto* f = new AlignmentFunctor{image, cam, points, n, KindOf(param), param.rotation_size()};
-  if (param.ambient_size() == 7) return new ceres::AutoDiffCostFunction<AlignmentFunctor, ceres::DYNAMIC, 7>(f, n);
+  if (param.ambient_size() == 7)
+    return new ceres::AutoDiffCostFunction<AlignmentFunctor, ceres::DYNAMIC, 7>(f, n);
   CHECK_EQ(param.ambient_size(), 6);
   return new ceres::AutoDiffCostFunction<AlignmentFunctor, ceres::DYNAMIC, 6>(f, n);
 }

@@ -1,11 +1,11 @@
 #include "costs/pose_parameterization.h"
 
+#include <ceres/product_manifold.h>
+
+#include <Eigen/LU>
 #include <cmath>
 #include <functional>
 #include <map>
-
-#include <Eigen/LU>
-#include <ceres/product_manifold.h>
 
 #include "core/status.h"
 
@@ -101,7 +101,7 @@ class Se3Manifold final : public ceres::Manifold {
     const Eigen::Quaterniond qy = Eigen::Map<const Eigen::Quaterniond>(y).normalized();
     const Eigen::Vector3d phi = QuaternionLog(qx.conjugate() * qy);
     const Eigen::Vector3d t_rel = qx.conjugate() * (Eigen::Map<const Eigen::Vector3d>(y + 4) -
-                                                     Eigen::Map<const Eigen::Vector3d>(x + 4));
+                                                    Eigen::Map<const Eigen::Vector3d>(x + 4));
     Eigen::Map<Eigen::Vector3d>{y_minus_x} = LeftJacobianInvSO3(phi) * t_rel;
     Eigen::Map<Eigen::Vector3d>{y_minus_x + 3} = phi;
     return true;

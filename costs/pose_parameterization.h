@@ -32,12 +32,12 @@
 // and problems; the manifold is owned by the object and must outlive every
 // ceres::Problem that uses it (add it with
 // Problem::Options::manifold_ownership = DO_NOT_TAKE_OWNERSHIP).
+#include <ceres/manifold.h>
+
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <ceres/manifold.h>
 
 #include "core/geometry.h"
 
@@ -46,8 +46,8 @@ namespace evtrack {
 class PoseParameterization {
  public:
   virtual ~PoseParameterization() = default;
-  virtual std::string name() const = 0;  // "se3", "so3xr3", "euler", "cayley"
-  virtual int ambient_size() const = 0;  // doubles in the parameter block
+  virtual std::string name() const = 0;                     // "se3", "so3xr3", "euler", "cayley"
+  virtual int ambient_size() const = 0;                     // doubles in the parameter block
   int rotation_size() const { return ambient_size() - 3; }  // 4 (quaternion) or 3
 
   // The Ceres manifold of the block (tangent size 6), owned by this object.

@@ -13,11 +13,11 @@
 // The caller owns the returned object; it is immutable and may be shared by
 // any number of residual blocks (use Problem::Options::loss_function_ownership
 // = DO_NOT_TAKE_OWNERSHIP).
+#include <ceres/loss_function.h>
+
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <ceres/loss_function.h>
 
 namespace evtrack {
 

@@ -13,11 +13,10 @@
 // Parameter indices: param 0 se3, 1 so3xr3, 2 euler, 3 cayley; linear solver
 // 0 DENSE_NORMAL_CHOLESKY, 1 DENSE_QR; image 0 TS-like, 1 EM-like.
 #include <benchmark/benchmark.h>
+#include <ceres/solver.h>
 
 #include <memory>
 #include <random>
-
-#include <ceres/solver.h>
 
 #include "costs/alignment_cost.h"
 #include "costs/robust_loss.h"

@@ -1,10 +1,10 @@
 #include "costs/alignment_cost.h"
 
-#include <memory>
-#include <random>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <memory>
+#include <random>
 
 #include "costs/alignment_cost_internal.h"
 #include "costs/robust_loss.h"
@@ -145,12 +145,12 @@ TEST(AlignmentCost, OutsideImageOrMaskGivesBlankResidualAndZeroJacobian) {
     return Eigen::Vector3d((u - cam.cx) / cam.fx * z, (v - cam.cy) / cam.fy * z, z);
   };
   const std::vector<Eigen::Vector3d> pts = {
-      at_pixel(100, 100, 2.0),             // inside
-      Eigen::Vector3d(0.1, 0.1, -1.0),     // behind
-      Eigen::Vector3d(0.0, 0.0, 0.0),      // at the centre of projection
+      at_pixel(100, 100, 2.0),              // inside
+      Eigen::Vector3d(0.1, 0.1, -1.0),      // behind
+      Eigen::Vector3d(0.0, 0.0, 0.0),       // at the centre of projection
       at_pixel(cam.width + 3.0, 100, 1.0),  // right of the image
-      at_pixel(100, -0.5, 1.0),            // above
-      at_pixel(20, 100, 1.0),              // inside the image, outside the mask
+      at_pixel(100, -0.5, 1.0),             // above
+      at_pixel(20, 100, 1.0),               // inside the image, outside the mask
   };
   Eigen::VectorXd r;
   Eigen::Matrix<double, Eigen::Dynamic, 6> J;
@@ -256,7 +256,8 @@ TEST(AlignmentCost, BlocksWithPerPointLossEqualOneBlockPerPoint) {
         ASSERT_EQ(r1.size(), r50.size());
         for (size_t i = 0; i < r1.size(); ++i) EXPECT_NEAR(r1[i], r50[i], 1e-9 * (1 + std::abs(r1[i])));
         ASSERT_EQ(g1.size(), 6u);
-        for (int k = 0; k < 6; ++k) EXPECT_NEAR(g1[k], g50[k], 1e-9 * Eigen::Map<Eigen::VectorXd>(g1.data(), 6).norm());
+        for (int k = 0; k < 6; ++k)
+          EXPECT_NEAR(g1[k], g50[k], 1e-9 * Eigen::Map<Eigen::VectorXd>(g1.data(), 6).norm());
         ASSERT_EQ(J1.values.size(), J50.values.size());
         for (size_t i = 0; i < J1.values.size(); ++i)
           EXPECT_NEAR(J1.values[i], J50.values[i], 1e-9 * (1 + std::abs(J1.values[i])));

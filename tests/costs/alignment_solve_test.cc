@@ -1,13 +1,13 @@
 // End-to-end checks of the alignment residuals inside a plain ceres::Solve on
 // synthetic negative images rendered from a known map and pose.
+#include <ceres/solver.h>
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
 #include <random>
-
-#include <ceres/solver.h>
-#include <gtest/gtest.h>
 
 #include "costs/alignment_cost.h"
 #include "costs/robust_loss.h"
@@ -23,9 +23,10 @@ struct SolveResult {
   ceres::Solver::Summary summary;
 };
 
-SolveResult Solve(const TrackingImage& image, const PinholeCamera& cam, const std::vector<Eigen::Vector3d>& pts,
-                  const PoseParameterization& param, const ceres::LossFunction* loss, int points_per_block,
-                  const SE3& T_init, int max_iterations = 10, bool tight = false) {
+SolveResult Solve(const TrackingImage& image, const PinholeCamera& cam,
+                  const std::vector<Eigen::Vector3d>& pts, const PoseParameterization& param,
+                  const ceres::LossFunction* loss, int points_per_block, const SE3& T_init,
+                  int max_iterations = 10, bool tight = false) {
   double x[7];
   param.FromPose(T_init, x);
   ceres::Problem problem(AlignmentProblemOptions());
@@ -81,9 +82,11 @@ TEST_P(RecoverPoseTest, RecoversPerturbedPoseToOneMillimetre) {
     EXPECT_TRUE(res.summary.IsSolutionUsable());
     EXPECT_LT(res.summary.final_cost, res.summary.initial_cost);
     EXPECT_LT(TranslationError(res.T_cur_ref, scene.T_cur_ref), 1e-3)
-        << GetParam().param << " seed " << seed << "\n" << res.summary.BriefReport();
+        << GetParam().param << " seed " << seed << "\n"
+        << res.summary.BriefReport();
     EXPECT_LT(RotationError(res.T_cur_ref, scene.T_cur_ref), 0.05 * kDeg)
-        << GetParam().param << " seed " << seed << "\n" << res.summary.BriefReport();
+        << GetParam().param << " seed " << seed << "\n"
+        << res.summary.BriefReport();
   }
 }
 
@@ -92,7 +95,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Case{"se3", testing::ImageKind::kTsLike}, Case{"so3xr3", testing::ImageKind::kTsLike},
                       Case{"euler", testing::ImageKind::kTsLike}, Case{"cayley", testing::ImageKind::kTsLike},
                       Case{"se3", testing::ImageKind::kEmLike}, Case{"so3xr3", testing::ImageKind::kEmLike},
-                      Case{"euler", testing::ImageKind::kEmLike}, Case{"cayley", testing::ImageKind::kEmLike}),
+                      Case{"euler", testing::ImageKind::kEmLike},
+                      Case{"cayley", testing::ImageKind::kEmLike}),
     [](const ::testing::TestParamInfo<Case>& info) {
       return info.param.param + (info.param.kind == testing::ImageKind::kTsLike ? "_ts" : "_em");
     });

@@ -1,10 +1,10 @@
 #include "costs/pose_parameterization.h"
 
-#include <random>
-
 #include <ceres/manifold_test_utils.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "core/status.h"
 #include "tests/costs/synthetic_scene.h"
@@ -30,7 +30,8 @@ double PoseDistance(const SE3& a, const SE3& b) {
 }
 
 TEST(PoseParameterizationFactory, NamesAndUnknownName) {
-  EXPECT_THAT(PoseParameterizationNames(), ::testing::UnorderedElementsAre("se3", "so3xr3", "euler", "cayley"));
+  EXPECT_THAT(PoseParameterizationNames(),
+              ::testing::UnorderedElementsAre("se3", "so3xr3", "euler", "cayley"));
   for (const auto& n : PoseParameterizationNames()) {
     const auto p = CreatePoseParameterization(n);
     EXPECT_EQ(p->name(), n);

@@ -1,9 +1,9 @@
 #include "costs/robust_loss.h"
 
-#include <cmath>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "core/status.h"
 
@@ -49,8 +49,10 @@ TEST(RobustLoss, ClosedFormsInResidualUnits) {
     EXPECT_NEAR(Rho(CreateLoss("huber", a).get(), s), r <= a ? s : 2 * a * r - a2, 1e-9 * (1 + s)) << r;
     EXPECT_NEAR(Rho(CreateLoss("cauchy", a).get(), s), a2 * std::log1p(s / a2), 1e-9 * (1 + s)) << r;
     EXPECT_NEAR(Rho(CreateLoss("tukey", a).get(), s),
-                r <= a ? a2 / 3 * (1 - std::pow(1 - s / a2, 3)) : a2 / 3, 1e-9 * (1 + s)) << r;
-    EXPECT_NEAR(Rho(CreateLoss("softl1", a).get(), s), 2 * a2 * (std::sqrt(1 + s / a2) - 1), 1e-9 * (1 + s)) << r;
+                r <= a ? a2 / 3 * (1 - std::pow(1 - s / a2, 3)) : a2 / 3, 1e-9 * (1 + s))
+        << r;
+    EXPECT_NEAR(Rho(CreateLoss("softl1", a).get(), s), 2 * a2 * (std::sqrt(1 + s / a2) - 1), 1e-9 * (1 + s))
+        << r;
     EXPECT_NEAR(Rho(CreateLoss("arctan", a).get(), s), a2 * std::atan(s / a2), 1e-9 * (1 + s)) << r;
   }
   // All behave like s for residuals much smaller than the scale.

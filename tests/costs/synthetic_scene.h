@@ -16,14 +16,13 @@
 // Both are 0 on the edges, so the residuals vanish at the true pose (a real
 // negative image has a floor there, which slows Gauss-Newton down; these
 // fixtures test the residuals and Jacobians, not the representations).
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/camera.h"
 #include "core/geometry.h"
@@ -68,7 +67,9 @@ inline std::unique_ptr<TrackingImage> MakeBlobImage(const PinholeCamera& cam, in
                                                     std::vector<uint8_t> valid = {}) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> ux(0, cam.width - 1), uy(0, cam.height - 1), us(8, 20), ua(40, 90);
-  struct Blob { double x, y, s, a; };
+  struct Blob {
+    double x, y, s, a;
+  };
   std::vector<Blob> blobs;
   for (int i = 0; i < num_blobs; ++i) blobs.push_back({ux(rng), uy(rng), us(rng), ua(rng)});
   std::vector<float> v(static_cast<size_t>(cam.width) * cam.height);
@@ -89,7 +90,8 @@ enum class ImageKind { kTsLike, kEmLike };
 
 // Negative image rendered from pixel positions `px` of edge points.
 inline std::unique_ptr<TrackingImage> RenderEdgeImage(const PinholeCamera& cam,
-                                                      const std::vector<Eigen::Vector2d>& px, ImageKind kind) {
+                                                      const std::vector<Eigen::Vector2d>& px,
+                                                      ImageKind kind) {
   const int w = cam.width, h = cam.height;
   std::vector<float> img(static_cast<size_t>(w) * h);
   if (kind == ImageKind::kTsLike) {
@@ -136,10 +138,10 @@ inline std::unique_ptr<TrackingImage> RenderEdgeImage(const PinholeCamera& cam,
 
 struct EdgeScene {
   PinholeCamera cam;
-  SE3 T_cur_ref;                           // ground truth
+  SE3 T_cur_ref;                            // ground truth
   std::vector<Eigen::Vector3d> points_ref;  // map points, reference frame
-  std::vector<Eigen::Vector2d> px_cur;     // their true projections
-  std::vector<Eigen::Vector2d> edge_px;    // dense samples (0.25 px) of the whole edges
+  std::vector<Eigen::Vector2d> px_cur;      // their true projections
+  std::vector<Eigen::Vector2d> edge_px;     // dense samples (0.25 px) of the whole edges
 };
 
 // `num_points` points on random edges (segments of random orientation) of the
@@ -188,8 +190,8 @@ inline SE3 RandomPose(std::mt19937* rng, double max_angle_rad, double max_t) {
 // depth 1..3 m under T_cur_ref.
 inline std::vector<Eigen::Vector3d> RandomVisiblePoints(const PinholeCamera& cam, const SE3& T_cur_ref, int n,
                                                         double margin, std::mt19937* rng) {
-  std::uniform_real_distribution<double> ux(margin, cam.width - 1 - margin), uy(margin, cam.height - 1 - margin),
-      uz(1.0, 3.0);
+  std::uniform_real_distribution<double> ux(margin, cam.width - 1 - margin),
+      uy(margin, cam.height - 1 - margin), uz(1.0, 3.0);
   const SE3 T_ref_cur = T_cur_ref.inverse();
   std::vector<Eigen::Vector3d> pts;
   for (int i = 0; i < n; ++i) {
