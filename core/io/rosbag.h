@@ -16,6 +16,7 @@
 //
 // Every error names the file and the byte offset (and, inside a chunk, the
 // chunk's file offset and the offset within the uncompressed chunk).
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <memory>
@@ -78,6 +79,26 @@ struct BagFilter {
   int64_t t1_ns = INT64_MAX;
 };
 
+// A byte buffer that grows without zero-filling (contents are not kept when
+// it grows): chunk buffers are overwritten entirely on every use.
+class ByteBuffer {
+ public:
+  void resize(size_t n) {
+    if (n > cap_) {
+      cap_ = std::max(n, cap_ + cap_ / 2);
+      p_.reset(new uint8_t[cap_]);
+    }
+    size_ = n;
+  }
+  uint8_t* data() { return p_.get(); }
+  const uint8_t* data() const { return p_.get(); }
+  size_t size() const { return size_; }
+
+ private:
+  std::unique_ptr<uint8_t[]> p_;
+  size_t size_ = 0, cap_ = 0;
+};
+
 class BagCursor {
  public:
   ~BagCursor();
@@ -103,8 +124,8 @@ class BagCursor {
   std::FILE* file_ = nullptr;
   size_t next_chunk_ = 0;
   uint64_t chunk_pos_ = 0;
-  std::vector<uint8_t> raw_;   // chunk data as stored
-  std::vector<uint8_t> data_;  // uncompressed chunk data
+  ByteBuffer raw_;   // chunk data as stored
+  ByteBuffer data_;  // uncompressed chunk data
   const uint8_t* chunk_data_ = nullptr;
   size_t chunk_size_ = 0;
   size_t pos_in_chunk_ = 0;
