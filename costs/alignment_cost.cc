@@ -328,7 +328,9 @@ void EvaluateAlignment(const TrackingImage& image, const PinholeCamera& cam,
     const bool ok = PointResidual(image, cam, p, &r, J_canonical ? &w : nullptr);
     if (residuals) (*residuals)[i] = r;
     if (valid) (*valid)[i] = ok ? 1 : 0;
-    if (J_canonical) {
+    if (J_canonical && !ok) {
+      J_canonical->row(i).setZero();  // also for a non-finite p
+    } else if (J_canonical) {
       // dp/dxi = [I, -[p]x]  =>  dr/dxi = [w^T, (p x w)^T].
       J_canonical->row(i).head<3>() = w.transpose();
       J_canonical->row(i).tail<3>() = p.cross(w).transpose();

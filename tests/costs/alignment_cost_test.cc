@@ -287,6 +287,30 @@ TEST(AlignmentCost, InlinedSamplerEqualsTrackingImageSample) {
   }
 }
 
+// A non-finite pose gives blank residuals and zero Jacobians, never NaN.
+TEST(AlignmentCost, NonFinitePoseGivesBlankResidualsNotNan) {
+  const PinholeCamera cam = testing::SimuCamera();
+  const auto image = testing::MakeBlobImage(cam, 25, 3);
+  std::mt19937 rng(8);
+  const std::vector<Eigen::Vector3d> pts = testing::RandomVisiblePoints(cam, SE3::Identity(), 20, 5.0, &rng);
+  const auto param = CreatePoseParameterization("cayley");
+  double x[6] = {0, 0, 0, std::nan(""), 0, 0};
+  std::unique_ptr<ceres::CostFunction> cost(
+      internal::CreateAnalyticAlignmentCost(*image, cam, pts.data(), 20, *param));
+  const Eval e = EvaluateRaw(cost.get(), x, 6);
+  EXPECT_TRUE(e.r.allFinite());
+  EXPECT_TRUE(e.J.allFinite());
+  EXPECT_EQ(e.r.minCoeff(), kBlankResidual);
+  EXPECT_EQ(e.J.norm(), 0.0);
+  Eigen::VectorXd r;
+  Eigen::Matrix<double, Eigen::Dynamic, 6> J;
+  std::vector<uint8_t> valid;
+  EvaluateAlignment(*image, cam, pts, param->ToPose(x), &r, &J, &valid);
+  EXPECT_EQ(r.minCoeff(), kBlankResidual);
+  EXPECT_EQ(J.norm(), 0.0);
+  EXPECT_THAT(valid, ::testing::Each(0));
+}
+
 TEST(AlignmentCost, OptionsCheck) {
   AlignmentCostOptions o;
   std::string why;
