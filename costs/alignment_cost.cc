@@ -138,17 +138,47 @@ class AlignmentPointCost final : public ceres::SizedCostFunction<1, kAmbient> {
   const PoseParameterization& param_;
 };
 
+// A block of n points. Every evaluation samples values AND derivatives and
+// keeps them with the pose x they belong to, so that the Jacobian evaluation
+// Ceres makes after accepting a step (at the candidate it has just evaluated
+// residuals at) reuses them: one pass over the image per LM iteration instead
+// of two. Ceres never evaluates one residual block from two threads at once.
 class AlignmentBlockCost final : public ceres::CostFunction {
  public:
   AlignmentBlockCost(const TrackingImage& image, const PinholeCamera& cam, const Eigen::Vector3d* points,
                      int n, const PoseParameterization& param)
-      : image_(image), cam_(cam), points_(points), n_(n), param_(param) {
+      : image_(image), cam_(cam), points_(points), n_(n), param_(param), r_(n), w_(n), ok_(n) {
     set_num_residuals(n);
     mutable_parameter_block_sizes()->push_back(param.ambient_size());
   }
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    EvaluatePoints(image_, cam_, param_, points_, n_, parameters[0], residuals,
-                   jacobians != nullptr ? jacobians[0] : nullptr);
+    const double* x = parameters[0];
+    const int rs = param_.rotation_size();
+    const int A = rs + 3;
+    if (!(cached_ && std::equal(x, x + A, cached_x_))) {
+      Eigen::Matrix3d R;
+      param_.Rotation(x, &R, nullptr);
+      const Eigen::Map<const Eigen::Vector3d> t(x + rs);
+      for (int i = 0; i < n_; ++i) ok_[i] = PointResidual(image_, cam_, R * points_[i] + t, &r_[i], &w_[i]);
+      std::copy(x, x + A, cached_x_);
+      cached_ = true;
+    }
+    std::copy(r_.begin(), r_.end(), residuals);
+    if (jacobians == nullptr || jacobians[0] == nullptr) return true;
+    Eigen::Matrix3d R, dR[4];
+    param_.Rotation(x, &R, dR);
+    for (int i = 0; i < n_; ++i) {
+      double* row = jacobians[0] + static_cast<size_t>(i) * A;
+      if (!ok_[i]) {
+        std::fill(row, row + A, 0.0);
+        continue;
+      }
+      const Eigen::Vector3d& w = w_[i];
+      for (int k = 0; k < rs; ++k) row[k] = w.dot(dR[k] * points_[i]);
+      row[rs] = w.x();
+      row[rs + 1] = w.y();
+      row[rs + 2] = w.z();
+    }
     return true;
   }
 
@@ -158,6 +188,11 @@ class AlignmentBlockCost final : public ceres::CostFunction {
   const Eigen::Vector3d* points_;
   const int n_;
   const PoseParameterization& param_;
+  mutable bool cached_ = false;
+  mutable double cached_x_[7] = {};
+  mutable std::vector<double> r_;
+  mutable std::vector<Eigen::Vector3d> w_;
+  mutable std::vector<uint8_t> ok_;
 };
 
 class PerPointLossCost;
