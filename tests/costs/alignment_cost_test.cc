@@ -80,6 +80,11 @@ TEST_P(CostParamTest, AnalyticJacobianEqualsAutodiffAndCentralDifferences) {
                      EvaluateRaw(analytic.get(), xm.data(), A, false).r) /
                     (2 * h);
       }
+      // The block caches the samples of the last pose: evaluating x again
+      // after other poses gives the first result exactly.
+      const Eval again = EvaluateRaw(analytic.get(), x.data(), A);
+      EXPECT_EQ((again.r - a.r).norm(), 0.0);
+      EXPECT_EQ((again.J - a.J).norm(), 0.0);
       // 1e-6 relative, plus a floor of 1e-7 for double round-off in the
       // differences (|r| ~ 255, h = 1e-6) at the rare points of zero gradient.
       int strong = 0;
