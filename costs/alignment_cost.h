@@ -21,6 +21,10 @@
 // Solver::Options::check_gradients are not supported (the loss is inside the
 // block); use EvaluateAlignment() for unweighted residuals.
 //
+// Blocks of > 1 point keep the samples of the last pose they were evaluated
+// at (a Jacobian request at the same pose reuses them), so one problem must
+// not be evaluated from two threads at once (Ceres never does that).
+//
 // Ownership and lifetime: `image`, `cam`, `points_ref`, `param`, `loss` and `x`
 // must outlive the problem. The problem takes ownership of the cost functions
 // and must NOT take ownership of losses or manifolds: create it with
