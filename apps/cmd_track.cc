@@ -1,4 +1,6 @@
 // evtrack track: runs one tracker variant on one sequence (solvers/pipeline.h).
+#include <gflags/gflags.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -6,11 +8,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <sstream>
-
-#include <gflags/gflags.h>
 #include <nlohmann/json.hpp>
-#include <sys/stat.h>
+#include <sstream>
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
@@ -23,10 +22,12 @@
 #include "solvers/tracker_config.h"
 #include "solvers/version.h"
 
-DEFINE_string(map, "gt", "map source: gt (semi-dense map from ground-truth depth; the only one until a stereo "
-                         "mapper exists)");
-DEFINE_string(snapshot_at, "", "comma-separated times (s from the sequence begin) at which to write the map "
-                               "reprojected on the negative TS and EM (PNG) and the map (PLY)");
+DEFINE_string(map, "gt",
+              "map source: gt (semi-dense map from ground-truth depth; the only one until a stereo "
+              "mapper exists)");
+DEFINE_string(snapshot_at, "",
+              "comma-separated times (s from the sequence begin) at which to write the map "
+              "reprojected on the negative TS and EM (PNG) and the map (PLY)");
 DEFINE_int64(sequence_seed, -1, "seed of a built-in sequence (-1: the catalogue's)");
 
 namespace evtrack {
@@ -110,7 +111,8 @@ int RunTrack(const std::vector<std::string>& args) {
   if (FLAGS_out.empty()) return Fail("track", "--out DIR is required");
   std::vector<double> snapshots;
   if (!ParseTimes(FLAGS_snapshot_at, &snapshots))
-    return Fail("track", "--snapshot-at: expected comma-separated non-negative seconds, got '" + FLAGS_snapshot_at + "'");
+    return Fail("track", "--snapshot-at: expected comma-separated non-negative seconds, got '" +
+                             FLAGS_snapshot_at + "'");
 
   const TrackerConfig config = TrackerConfig::FromFile(FLAGS_config);  // throws Error naming file + key
 
@@ -143,7 +145,8 @@ int RunTrack(const std::vector<std::string>& args) {
     EVTRACK_RETURN_IF_ERROR(WriteSnapshot(sd, base + tmp));
     for (const char* suffix : {"_ts.png", "_em.png", "_map.ply"}) {
       struct stat st;
-      if (stat((base + tmp + suffix).c_str(), &st) == 0) to_rename.push_back({base + tmp + suffix, base + suffix});
+      if (stat((base + tmp + suffix).c_str(), &st) == 0)
+        to_rename.push_back({base + tmp + suffix, base + suffix});
     }
     return Status::Ok();
   };
@@ -156,8 +159,8 @@ int RunTrack(const std::vector<std::string>& args) {
   if (seq->groundtruth() && res.trajectory.size() >= 3) {
     TrajectoryErrors e;
     if (EvaluateTrajectory(*seq->groundtruth(), res.trajectory, TrajectoryEvalOptions(), &e).ok())
-      ate = {{"align", "se3"}, {"rmse_m", e.ate_rmse_m}, {"mean_m", e.ate_mean_m}, {"max_m", e.ate_max_m},
-             {"rot_rmse_deg", e.rot_rmse_deg}, {"matched_poses", e.matched_poses}};
+      ate = {{"align", "se3"},       {"rmse_m", e.ate_rmse_m},         {"mean_m", e.ate_mean_m},
+             {"max_m", e.ate_max_m}, {"rot_rmse_deg", e.rot_rmse_deg}, {"matched_poses", e.matched_poses}};
   }
 
   // trajectory.txt, frames.csv, config.yaml, then run.json last.
@@ -184,9 +187,13 @@ int RunTrack(const std::vector<std::string>& args) {
   j["variant"] = config.name;
   j["config_file"] = FLAGS_config;
   j["config"] = YamlToJson(effective);
-  j["sequence"] = {{"name", seq->name()},     {"path", seq->path()},         {"format", seq->format()},
-                   {"seed", FLAGS_sequence_seed}, {"duration_s", FLAGS_duration},
-                   {"t_begin_s", NsToSec(seq->t_begin_ns())}, {"t_end_s", NsToSec(seq->t_end_ns())}};
+  j["sequence"] = {{"name", seq->name()},
+                   {"path", seq->path()},
+                   {"format", seq->format()},
+                   {"seed", FLAGS_sequence_seed},
+                   {"duration_s", FLAGS_duration},
+                   {"t_begin_s", NsToSec(seq->t_begin_ns())},
+                   {"t_end_s", NsToSec(seq->t_end_ns())}};
   j["seed"] = ro.seed;
   j["map"] = FLAGS_map;
   j["start_s"] = FLAGS_start;
@@ -221,10 +228,11 @@ int RunTrack(const std::vector<std::string>& args) {
   if (FLAGS_json) {
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("track %s on %s: %d frames, %d lost, %.2f ms/frame (tracker %.2f ms, %.1f iterations), "
-                "real-time factor %.2f",
-                config.name.c_str(), seq->name().c_str(), frames, res.lost_frames, res.frame_ms_mean,
-                res.tracker_ms_mean, res.iterations_mean, res.realtime_factor);
+    std::printf(
+        "track %s on %s: %d frames, %d lost, %.2f ms/frame (tracker %.2f ms, %.1f iterations), "
+        "real-time factor %.2f",
+        config.name.c_str(), seq->name().c_str(), frames, res.lost_frames, res.frame_ms_mean,
+        res.tracker_ms_mean, res.iterations_mean, res.realtime_factor);
     if (!ate.is_null()) std::printf(", ATE %.4f m", ate["rmse_m"].get<double>());
     std::printf(" -> %s\n", dir.c_str());
   }
@@ -233,18 +241,19 @@ int RunTrack(const std::vector<std::string>& args) {
 
 }  // namespace
 
-EVTRACK_REGISTER_COMMAND(kTrack,
-                         {"track", "runs one tracker variant on one sequence; writes trajectory, frames.csv, run.json",
-                          "evtrack track --config configs/trackers/X.yaml [--sequence NAME|PATH] [--map gt]\n"
-                          "              [--seed N] [--start S] [--end S] [--snapshot-at S,...] --out DIR\n\n"
-                          "With no --sequence: the built-in simu_office_planar. --seed seeds the tracker's point\n"
-                          "sampling; --sequence-seed and --duration select a built-in sequence's variant.\n"
-                          "Writes DIR/trajectory.txt (TUM, T_world_leftcam), DIR/frames.csv (one row per frame),\n"
-                          "DIR/config.yaml (effective configuration), DIR/snapshot_S_{ts,em}.png and _map.ply,\n"
-                          "and DIR/run.json last (each file is written under a temporary name and renamed).",
-                          {"config", "sequence", "dataset", "duration", "sequence_seed", "map", "seed", "start", "end",
-                           "snapshot_at", "out"},
-                          &RunTrack});
+EVTRACK_REGISTER_COMMAND(
+    kTrack, {"track",
+             "runs one tracker variant on one sequence; writes trajectory, frames.csv, run.json",
+             "evtrack track --config configs/trackers/X.yaml [--sequence NAME|PATH] [--map gt]\n"
+             "              [--seed N] [--start S] [--end S] [--snapshot-at S,...] --out DIR\n\n"
+             "With no --sequence: the built-in simu_office_planar. --seed seeds the tracker's point\n"
+             "sampling; --sequence-seed and --duration select a built-in sequence's variant.\n"
+             "Writes DIR/trajectory.txt (TUM, T_world_leftcam), DIR/frames.csv (one row per frame),\n"
+             "DIR/config.yaml (effective configuration), DIR/snapshot_S_{ts,em}.png and _map.ply,\n"
+             "and DIR/run.json last (each file is written under a temporary name and renamed).",
+             {"config", "sequence", "dataset", "duration", "sequence_seed", "map", "seed", "start", "end",
+              "snapshot_at", "out"},
+             &RunTrack});
 
 }  // namespace app
 }  // namespace evtrack

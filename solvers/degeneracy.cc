@@ -1,13 +1,13 @@
 #include "solvers/degeneracy.h"
 
-#include "solvers/fast_sample.h"
+#include <glog/logging.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Eigenvalues>
-#include <glog/logging.h>
+#include "solvers/fast_sample.h"
 
 namespace evtrack {
 
@@ -92,7 +92,8 @@ DegeneracyResult DegeneracyAnalyzer::Analyze(const TrackingImage& image, const P
         if (val > 255.0) gx = gy = 0.0;  // clamped like the cost (Catmull-Rom overshoot)
         // a = dI/du * du/dp; rotation part p x a.
         const double a0 = gx * fx * iz, a1 = gy * fy * iz, a2 = -(a0 * p.x() + a1 * p.y()) * iz;
-        const double j[6] = {a0, a1, a2, p.y() * a2 - p.z() * a1, p.z() * a0 - p.x() * a2, p.x() * a1 - p.y() * a0};
+        const double j[6] = {
+            a0, a1, a2, p.y() * a2 - p.z() * a1, p.z() * a0 - p.x() * a2, p.x() * a1 - p.y() * a0};
         int k = 0;
         for (int r = 0; r < 6; ++r)
           for (int c = r; c < 6; ++c) hb[k++] += j[r] * j[c];

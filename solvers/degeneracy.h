@@ -22,10 +22,9 @@
 //    unless there is less than one full batch), lambda_esvo = minimum over
 //    batches of lambda_min(H_batch).
 // Eigenvalues of a 6x6 symmetric matrix via Eigen's SelfAdjointEigenSolver.
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/camera.h"
 #include "core/config.h"

@@ -28,11 +28,11 @@ void WriteFrameCsvHeader(std::ostream& out) {
 
 void WriteFrameCsvRow(const FrameRecord& r, std::ostream& out) {
   out << FormatSec9(r.t_ns) << ',' << NoCommas(r.representation) << ',' << NoCommas(r.lambda_mode) << ','
-      << Num(r.lambda) << ',' << Num(r.lambda_canonical) << ',' << Num(r.lambda_esvo) << ',' << r.iterations << ','
-      << Num(r.cost_initial) << ',' << Num(r.cost_final) << ',' << r.points_map << ',' << r.points_sampled << ','
-      << r.points_valid << ',' << r.points_inlier << ',' << Num(r.ts_build_ms) << ',' << Num(r.em_build_ms) << ','
-      << Num(r.degeneracy_ms) << ',' << Num(r.solve_ms) << ',' << NoCommas(r.termination) << ','
-      << (r.lost ? 1 : 0) << ',' << NoCommas(r.lost_reason) << '\n';
+      << Num(r.lambda) << ',' << Num(r.lambda_canonical) << ',' << Num(r.lambda_esvo) << ',' << r.iterations
+      << ',' << Num(r.cost_initial) << ',' << Num(r.cost_final) << ',' << r.points_map << ','
+      << r.points_sampled << ',' << r.points_valid << ',' << r.points_inlier << ',' << Num(r.ts_build_ms)
+      << ',' << Num(r.em_build_ms) << ',' << Num(r.degeneracy_ms) << ',' << Num(r.solve_ms) << ','
+      << NoCommas(r.termination) << ',' << (r.lost ? 1 : 0) << ',' << NoCommas(r.lost_reason) << '\n';
 }
 
 }  // namespace evtrack

@@ -61,7 +61,8 @@ Status GtMapBuilder::Refresh(int64_t t_ns, const EventStream& recent_left, SemiD
                              GtMapRefresh* info) {
   *info = GtMapRefresh();
   if (!gt_ || gt_->empty()) return Status::Error("--map gt needs ground-truth poses, the sequence has none");
-  if (!depth_ || depth_->size() == 0) return Status::Error("--map gt needs ground-truth depth, the sequence has none");
+  if (!depth_ || depth_->size() == 0)
+    return Status::Error("--map gt needs ground-truth depth, the sequence has none");
   const PinholeCamera& cam = rig_.rectified;
   const int W = cam.width, H = cam.height;
   const size_t di = depth_->Nearest(t_ns);
@@ -113,7 +114,8 @@ Status GtMapBuilder::Refresh(int64_t t_ns, const EventStream& recent_left, SemiD
   }
   info->candidates = static_cast<int>(pts.size());
   if (info->candidates < options_.min_points) {
-    info->why_kept = std::to_string(info->candidates) + " points < min_points " + std::to_string(options_.min_points);
+    info->why_kept =
+        std::to_string(info->candidates) + " points < min_points " + std::to_string(options_.min_points);
     return Status::Ok();
   }
   map->points = std::move(pts);

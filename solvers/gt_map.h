@@ -11,12 +11,11 @@
 // are visited in row-major order, so the map is deterministic. A refresh that
 // gives fewer than `min_points` points keeps the previous map (as the
 // reference does when its mapper has too few points).
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/camera.h"
 #include "core/config.h"
@@ -29,7 +28,7 @@ namespace evtrack {
 
 struct GtMapOptions {
   double event_window_s = 0.02;
-  double rate_hz = 20.0;           // mapping rate
+  double rate_hz = 20.0;  // mapping rate
   int min_points = 500;
   double min_depth_m = 0.05;
   double max_depth_m = 1000.0;

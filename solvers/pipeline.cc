@@ -1,10 +1,10 @@
 #include "solvers/pipeline.h"
 
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-
-#include <glog/logging.h>
 
 #include "core/progress.h"
 #include "core/time.h"
@@ -30,8 +30,9 @@ Status RunOfflinePipeline(const Sequence& seq, const TrackerConfig& config, cons
   if (!gt || gt->empty())
     return Status::Error(seq.path() + ": --map gt needs ground-truth poses and this sequence has none");
   if (!seq.has_depth())
-    return Status::Error(seq.path() + ": --map gt needs ground-truth depth and this sequence has none "
-                                      "(no stereo mapper yet)");
+    return Status::Error(seq.path() +
+                         ": --map gt needs ground-truth depth and this sequence has none "
+                         "(no stereo mapper yet)");
   std::unique_ptr<DepthSource> depth;
   EVTRACK_RETURN_IF_ERROR(seq.OpenDepth(&depth));
   std::unique_ptr<EventSource> src;
@@ -128,7 +129,8 @@ Status RunOfflinePipeline(const Sequence& seq, const TrackerConfig& config, cons
       } else {
         if (have_map) last_map_t = t;  // try again at the next mapping tick
         ++result->map_refreshes_kept;
-        VLOG(1) << "map refresh at " << FormatSec9(t - t_begin) << " s kept the previous map: " << info.why_kept;
+        VLOG(1) << "map refresh at " << FormatSec9(t - t_begin)
+                << " s kept the previous map: " << info.why_kept;
       }
     }
     if (!have_map) continue;
@@ -173,8 +175,8 @@ Status RunOfflinePipeline(const Sequence& seq, const TrackerConfig& config, cons
     rec.ts_build_ms = MsSince(c0);
     c0 = ThreadCpuMs();
     SE3 T_cur_ref_init;
-    tracker.SelectPoints(map, T_init, cam, *ts_img, MixSeed(options.seed, static_cast<uint64_t>(k)), &points_ref,
-                         &T_cur_ref_init);
+    tracker.SelectPoints(map, T_init, cam, *ts_img, MixSeed(options.seed, static_cast<uint64_t>(k)),
+                         &points_ref, &T_cur_ref_init);
     const double select_ms = MsSince(c0);
     c0 = ThreadCpuMs();
     const DegeneracyResult deg = analyzer.Analyze(*ts_img, cam, points_ref, T_cur_ref_init);

@@ -50,9 +50,9 @@ struct SnapshotData {
 using SnapshotFn = std::function<Status(const SnapshotData&)>;
 
 struct RunOptions {
-  uint64_t seed = 1;            // tracker's random choices (point sampling)
-  double start_s = -1.0;        // from the sequence begin; < 0: begin
-  double end_s = -1.0;          // from the sequence begin; < 0: end
+  uint64_t seed = 1;      // tracker's random choices (point sampling)
+  double start_s = -1.0;  // from the sequence begin; < 0: begin
+  double end_s = -1.0;    // from the sequence begin; < 0: end
   std::string map_source = "gt";
   std::vector<double> snapshot_at_s;
   SnapshotFn on_snapshot;       // called once per snapshot time (required if any)
@@ -61,19 +61,19 @@ struct RunOptions {
 };
 
 struct RunResult {
-  Trajectory trajectory;              // T_world_rawleft per tracked frame
+  Trajectory trajectory;  // T_world_rawleft per tracked frame
   std::vector<FrameRecord> frames;
   int lost_frames = 0;
-  int map_refreshes = 0;              // replaced maps
-  int map_refreshes_kept = 0;         // refreshes that kept the previous map
+  int map_refreshes = 0;       // replaced maps
+  int map_refreshes_kept = 0;  // refreshes that kept the previous map
   uint64_t events_left = 0;
-  double processed_s = 0.0;           // sequence time covered
-  double wall_s = 0.0;                // wall-clock time of the loop
-  double realtime_factor = 0.0;       // processed_s / wall_s (> 1: faster than real time)
+  double processed_s = 0.0;      // sequence time covered
+  double wall_s = 0.0;           // wall-clock time of the loop
+  double realtime_factor = 0.0;  // processed_s / wall_s (> 1: faster than real time)
   // Means over recorded frames (build/degeneracy means over frames where built).
   double tracker_ms_mean = 0.0, iterations_mean = 0.0;
   double ts_build_ms_mean = 0.0, em_build_ms_mean = 0.0, degeneracy_ms_mean = 0.0;
-  double frame_ms_mean = 0.0;         // ts + em + degeneracy + solve
+  double frame_ms_mean = 0.0;  // ts + em + degeneracy + solve
   int em_frames = 0;
 };
 

@@ -5,7 +5,9 @@
 
 namespace evtrack {
 
-const char* RepresentationKindName(RepresentationKind k) { return k == RepresentationKind::kEm ? "em" : "ts"; }
+const char* RepresentationKindName(RepresentationKind k) {
+  return k == RepresentationKind::kEm ? "em" : "ts";
+}
 
 YAML::Node RepresentationPolicy::ToYaml() const {
   YAML::Node n;

@@ -1,12 +1,12 @@
 #include "solvers/tracker.h"
 
-#include <algorithm>
-#include <ctime>
-#include <cmath>
-#include <random>
-
 #include <ceres/problem.h>
 #include <ceres/solver.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <random>
 
 #include "costs/alignment_cost.h"
 #include "costs/robust_loss.h"
@@ -78,7 +78,8 @@ bool TrackerOptions::Check(std::string* why) const {
     return false;
   };
   if (max_points < 6) return fail("max_points", "must be >= 6, got " + std::to_string(max_points));
-  if (max_iterations < 1) return fail("max_iterations", "must be >= 1, got " + std::to_string(max_iterations));
+  if (max_iterations < 1)
+    return fail("max_iterations", "must be >= 1, got " + std::to_string(max_iterations));
   if (points_per_block < 1) return fail("points_per_block", "must be >= 1");
   if (linear_solver != "dense_normal_cholesky" && linear_solver != "dense_qr")
     return fail("linear_solver", "must be dense_normal_cholesky or dense_qr, got '" + linear_solver + "'");
@@ -223,19 +224,20 @@ TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
   if (summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE)
     return lose("solver failure: " + summary.message);
   const SE3 T = param_->ToPose(x.data());
-  const bool finite = T.translation().allFinite() && T.quaternion().coeffs().allFinite() &&
-                      std::isfinite(summary.final_cost);
+  const bool finite =
+      T.translation().allFinite() && T.quaternion().coeffs().allFinite() && std::isfinite(summary.final_cost);
   if (!finite) return lose("non-finite solution");
   const SE3 delta = T * T_cur_ref_init.inverse();
   const double jump_m = delta.translation().norm();
   const double jump_deg = RotationAngle(delta.rotation()) * 180.0 / M_PI;
   if (jump_m > options_.max_jump_m || jump_deg > options_.max_jump_deg) {
     char buf[160];
-    std::snprintf(buf, sizeof(buf), "implausible jump (%.3f m, %.2f deg > %.3f m, %.2f deg)", jump_m, jump_deg,
-                  options_.max_jump_m, options_.max_jump_deg);
+    std::snprintf(buf, sizeof(buf), "implausible jump (%.3f m, %.2f deg > %.3f m, %.2f deg)", jump_m,
+                  jump_deg, options_.max_jump_m, options_.max_jump_deg);
     return lose(buf);
   }
-  CountValidInliers(image, cam, points_ref, T, options_.inlier_residual, &rec.points_valid, &rec.points_inlier);
+  CountValidInliers(image, cam, points_ref, T, options_.inlier_residual, &rec.points_valid,
+                    &rec.points_inlier);
   if (rec.points_valid < options_.min_valid_points)
     return lose("too few valid points at the solution (" + std::to_string(rec.points_valid) + " < " +
                 std::to_string(options_.min_valid_points) + ")");

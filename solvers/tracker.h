@@ -18,15 +18,15 @@
 // min_valid_points candidates, or valid points at the solution; fewer than
 // min_inlier_fraction of the sampled points are inliers at the solution
 // (nothing in the image matches the map); a Ceres failure or a non-finite
-// result; a jump from the initial guess larger than max_jump_m / max_jump_deg. Then TrackResult::ok = false, lost_reason says
-// why and T_cur_ref is the initial guess.
+// result; a jump from the initial guess larger than max_jump_m / max_jump_deg. Then TrackResult::ok = false,
+// lost_reason says why and T_cur_ref is the initial guess.
+#include <ceres/loss_function.h>
+
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <ceres/loss_function.h>
 
 #include "core/camera.h"
 #include "core/config.h"
@@ -47,14 +47,14 @@ struct TrackerOptions {
   int points_per_block = 50;
   bool autodiff = false;
   std::string linear_solver = "dense_normal_cholesky";  // | dense_qr
-  double function_tolerance = 1e-3;         // Ceres relative cost decrease (ESVO: 1e-3)
-  double parameter_tolerance = 1e-6;        // Ceres relative step
+  double function_tolerance = 1e-3;                     // Ceres relative cost decrease (ESVO: 1e-3)
+  double parameter_tolerance = 1e-6;                    // Ceres relative step
   double initial_trust_region_radius = 1e4;  // Ceres LM start (Ceres default; damping 1/radius x diag(J^T J))
   int min_valid_points = 100;
-  double max_jump_m = 0.1;                  // per frame, from the initial guess
+  double max_jump_m = 0.1;  // per frame, from the initial guess
   double max_jump_deg = 10.0;
-  double inlier_residual = 200.0;           // r <= this at the solution = inlier (on event evidence; blank = 255)
-  double min_inlier_fraction = 0.05;        // of the sampled points, at the solution
+  double inlier_residual = 200.0;     // r <= this at the solution = inlier (on event evidence; blank = 255)
+  double min_inlier_fraction = 0.05;  // of the sampled points, at the solution
   std::string motion_model = "constant_velocity";  // none (last pose, as ESVO) | constant_velocity
 
   void Read(YamlReader& r);  // reads the keys above, then r.Finish()
@@ -65,8 +65,8 @@ struct TrackerOptions {
 struct TrackResult {
   bool ok = false;
   std::string lost_reason;
-  SE3 T_cur_ref;             // solution (initial guess if !ok)
-  FrameRecord record;        // iterations, costs, point counts, solve_ms, termination, lost
+  SE3 T_cur_ref;       // solution (initial guess if !ok)
+  FrameRecord record;  // iterations, costs, point counts, solve_ms, termination, lost
 };
 
 class Tracker {

@@ -92,8 +92,10 @@ YAML::Node TrackerConfig::ToYaml() const {
   n["name"] = name;
   n["policy"] = CreatePolicy()->ToYaml();
   YAML::Node reps;
-  reps["ts"] = ts_node.IsDefined() && ts_node.IsMap() ? YAML::Clone(ts_node) : YAML::Node(YAML::NodeType::Map);
-  reps["em"] = em_node.IsDefined() && em_node.IsMap() ? YAML::Clone(em_node) : YAML::Node(YAML::NodeType::Map);
+  reps["ts"] =
+      ts_node.IsDefined() && ts_node.IsMap() ? YAML::Clone(ts_node) : YAML::Node(YAML::NodeType::Map);
+  reps["em"] =
+      em_node.IsDefined() && em_node.IsMap() ? YAML::Clone(em_node) : YAML::Node(YAML::NodeType::Map);
   n["representations"] = reps;
   n["tracker"] = tracker.ToYaml();
   YAML::Node d;

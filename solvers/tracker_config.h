@@ -14,10 +14,10 @@
 // representation blocks are validated when the pipeline creates the
 // representations (they need the sequence's rig); ValidateRepresentations()
 // does it early against a given rig.
+#include <yaml-cpp/yaml.h>
+
 #include <memory>
 #include <string>
-
-#include <yaml-cpp/yaml.h>
 
 #include "core/camera.h"
 #include "core/config.h"
@@ -38,8 +38,8 @@ struct TrackerConfig {
   std::string file;  // where it was read from ("<string>" for FromString)
   std::string name;
   std::string policy_name = "ts";
-  YAML::Node policy_node;           // the policy block as given
-  YAML::Node ts_node, em_node;      // representation blocks as given (may be null)
+  YAML::Node policy_node;       // the policy block as given
+  YAML::Node ts_node, em_node;  // representation blocks as given (may be null)
   TrackerOptions tracker;
   DegeneracyOptions degeneracy;
   PipelineOptions pipeline;

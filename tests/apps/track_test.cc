@@ -50,8 +50,10 @@ const std::string kCfg = std::string(EVTRACK_SOURCE_DIR) + "/configs/trackers/";
 
 TEST(TrackCli, WritesTrajectoryFramesRunJsonAndSnapshots) {
   const std::string out = Dir("tsem");
-  const CliResult r = Track("--config " + kCfg + "tsem4000.yaml --sequence simu_office_planar --duration 1 --seed 3 "
-                      "--snapshot-at 0.5 --out " + out);
+  const CliResult r = Track("--config " + kCfg +
+                            "tsem4000.yaml --sequence simu_office_planar --duration 1 --seed 3 "
+                            "--snapshot-at 0.5 --out " +
+                            out);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("frames"));
   for (const char* f : {"trajectory.txt", "frames.csv", "run.json", "config.yaml", "snapshot_0.500_ts.png",
@@ -61,8 +63,9 @@ TEST(TrackCli, WritesTrajectoryFramesRunJsonAndSnapshots) {
   for (const auto& e : fs::directory_iterator(out))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   const nlohmann::json j = nlohmann::json::parse(Slurp(out + "/run.json"));
-  for (const char* k : {"frames", "lost_frames", "realtime_factor", "tracker_ms_mean", "iterations_mean", "seed",
-                        "ts_build_ms_mean", "em_build_ms_mean", "degeneracy_ms_mean", "versions", "config"})
+  for (const char* k :
+       {"frames", "lost_frames", "realtime_factor", "tracker_ms_mean", "iterations_mean", "seed",
+        "ts_build_ms_mean", "em_build_ms_mean", "degeneracy_ms_mean", "versions", "config"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["seed"].get<int>(), 3);
   EXPECT_EQ(j["config"]["policy"]["name"], "tsem");
@@ -120,7 +123,8 @@ TEST(TrackCli, LostFramesAreRecordedNotWrittenAndTrackingResumesAtTheNextMapRefr
   std::ifstream in(kCfg + "ts.yaml");
   std::stringstream cfg;
   std::string line;
-  while (std::getline(in, line)) cfg << (line.find("max_jump_m:") != std::string::npos ? "  max_jump_m: 0.00001" : line) << "\n";
+  while (std::getline(in, line))
+    cfg << (line.find("max_jump_m:") != std::string::npos ? "  max_jump_m: 0.00001" : line) << "\n";
   std::ofstream(out + "/lost.yaml") << cfg.str();
   const CliResult r = Track("--config " + out + "/lost.yaml --duration 1 --end 0.5 --out " + out + "/o");
   ASSERT_EQ(r.code, 0) << r.out;
@@ -157,7 +161,8 @@ TEST(TrackCli, BadInputsFailWithAClearMessage) {
     EXPECT_THAT(r.out, HasSubstr("stereo"));
   }
   {
-    const CliResult r = Track("--config " + kCfg + "ts.yaml --duration 1 --snapshot-at x --out " + out + "/o");
+    const CliResult r =
+        Track("--config " + kCfg + "ts.yaml --duration 1 --snapshot-at x --out " + out + "/o");
     EXPECT_NE(r.code, 0);
     EXPECT_THAT(r.out, HasSubstr("snapshot"));
   }

@@ -22,7 +22,8 @@ struct Frame {
     pts = test_scene::TexturedPoints(cam, 21, 60);
     img = test_scene::RenderNegative(cam, pts, T_true, 1.5);
     // ~1 px: 3 mm and 0.2 deg.
-    T_init = SE3(ExpSO3(Eigen::Vector3d(0.002, -0.002, 0.001)), Eigen::Vector3d(0.002, -0.0015, 0.0015)) * T_true;
+    T_init =
+        SE3(ExpSO3(Eigen::Vector3d(0.002, -0.002, 0.001)), Eigen::Vector3d(0.002, -0.0015, 0.0015)) * T_true;
     for (const auto& p : pts) map.points.push_back({p, 1.0 / p.z(), 0.0});
   }
 };
@@ -51,7 +52,8 @@ void TrackFrame(benchmark::State& state, bool autodiff, const std::string& param
     ++n;
     if (n == 1) {  // residual image misalignment of the solution (RMS px)
       double sq = 0;
-      for (const auto& p : sample) sq += (f.cam.Project(r.T_cur_ref * p) - f.cam.Project(f.T_true * p)).squaredNorm();
+      for (const auto& p : sample)
+        sq += (f.cam.Project(r.T_cur_ref * p) - f.cam.Project(f.T_true * p)).squaredNorm();
       err_px = std::sqrt(sq / sample.size());
     }
   }
@@ -64,9 +66,17 @@ void BM_TrackFrameAnalytic(benchmark::State& s) { TrackFrame(s, false, "cayley",
 void BM_TrackFrameAutodiff(benchmark::State& s) { TrackFrame(s, true, "cayley", 50); }
 void BM_TrackFrameAnalyticSe3(benchmark::State& s) { TrackFrame(s, false, "se3", 50); }
 void BM_TrackFrameAnalyticOneBlockPerPoint(benchmark::State& s) { TrackFrame(s, false, "cayley", 1); }
-void BM_TrackFramePointsPerBlock(benchmark::State& s) { TrackFrame(s, false, "cayley", static_cast<int>(s.range(0))); }
+void BM_TrackFramePointsPerBlock(benchmark::State& s) {
+  TrackFrame(s, false, "cayley", static_cast<int>(s.range(0)));
+}
 BENCHMARK(BM_TrackFrameAnalytic)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_TrackFramePointsPerBlock)->Arg(20)->Arg(100)->Arg(250)->Arg(500)->Arg(2000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackFramePointsPerBlock)
+    ->Arg(20)
+    ->Arg(100)
+    ->Arg(250)
+    ->Arg(500)
+    ->Arg(2000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrackFrameAutodiff)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrackFrameAnalyticSe3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrackFrameAnalyticOneBlockPerPoint)->Unit(benchmark::kMillisecond);

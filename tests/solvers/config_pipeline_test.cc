@@ -1,10 +1,9 @@
-#include "solvers/tracker_config.h"
-
 #include <gtest/gtest.h>
 
 #include <fstream>
 
 #include "solvers/frame_record.h"
+#include "solvers/tracker_config.h"
 
 namespace evtrack {
 namespace {
@@ -73,7 +72,8 @@ TEST(TrackerConfig, UnknownKeysAndBadValuesNameFileAndKey) {
     }
   }
   // Representation blocks are checked against a rig, keys named in full.
-  const TrackerConfig c = TrackerConfig::FromString("representations:\n  em:\n    num_event: 10\n", "my_tracker.yaml");
+  const TrackerConfig c =
+      TrackerConfig::FromString("representations:\n  em:\n    num_event: 10\n", "my_tracker.yaml");
   try {
     c.ValidateRepresentations(StereoRig::Rectified(346, 260, 200, 173, 130, 0.15));
     ADD_FAILURE();

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-
 #include <random>
 
 #include "costs/alignment_cost.h"
@@ -85,8 +84,8 @@ TEST(Degeneracy, PointsOutsideTheImageContributeNothing) {
   auto pts = test_scene::TexturedPoints(cam, 6);
   const auto img = test_scene::RenderNegative(cam, pts, SE3(), 2.0);
   const DegeneracyResult d0 = DegeneracyAnalyzer().Analyze(*img, cam, pts, SE3());
-  pts.emplace_back(0, 0, -1.0);   // behind the camera
-  pts.emplace_back(50, 0, 1.0);   // far outside
+  pts.emplace_back(0, 0, -1.0);  // behind the camera
+  pts.emplace_back(50, 0, 1.0);  // far outside
   const DegeneracyResult d1 = DegeneracyAnalyzer().Analyze(*img, cam, pts, SE3());
   EXPECT_EQ(d1.points_valid, d0.points_valid);
   EXPECT_NEAR(d1.lambda_canonical, d0.lambda_canonical, 1e-12 * d0.lambda_canonical);
@@ -122,7 +121,8 @@ TEST(FastSample, EqualsTheCeresInterpolatorEverywhere) {
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> ux(-0.5, cam.width - 0.5), uy(-0.5, cam.height - 0.5);
   for (int i = 0; i < 20000; ++i) {
-    const double x = i < 4 ? (i % 2 ? 0.2 : cam.width - 1.3) : ux(rng), y = i < 4 ? (i < 2 ? 0.7 : cam.height - 1.9) : uy(rng);
+    const double x = i < 4 ? (i % 2 ? 0.2 : cam.width - 1.3) : ux(rng),
+                 y = i < 4 ? (i < 2 ? 0.7 : cam.height - 1.9) : uy(rng);
     double v0, dx0, dy0, v1, dx1, dy1;
     img->Sample(x, y, &v0, &dx0, &dy0);
     internal::FastSample(*img, x, y, &v1, &dx1, &dy1);

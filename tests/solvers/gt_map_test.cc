@@ -27,7 +27,8 @@ class PlaneDepth : public DepthSource {
 Trajectory Straight() {
   Trajectory t;
   for (int i = 0; i <= 100; ++i)
-    t.Append(i * 10 * kNsPerMs, SE3(ExpSO3(Eigen::Vector3d(0, 0.001 * i, 0)), Eigen::Vector3d(0.01 * i, 0, 0)));
+    t.Append(i * 10 * kNsPerMs,
+             SE3(ExpSO3(Eigen::Vector3d(0, 0.001 * i, 0)), Eigen::Vector3d(0.01 * i, 0, 0)));
   return t;
 }
 
@@ -39,8 +40,9 @@ TEST(GtMap, BackProjectsEventPixelsWithGroundTruthDepthAndPose) {
   EventStream ev;
   const int64_t t = 200 * kNsPerMs;  // depth frame 4
   // 600 distinct pixels inside the window, one duplicate, one too old, one in row 0.
-  for (int i = 0; i < 600; ++i) ev.Append(static_cast<uint16_t>(10 + i % 300), static_cast<uint16_t>(20 + i / 300),
-                                          t - 15 * kNsPerMs + i, 1);
+  for (int i = 0; i < 600; ++i)
+    ev.Append(static_cast<uint16_t>(10 + i % 300), static_cast<uint16_t>(20 + i / 300), t - 15 * kNsPerMs + i,
+              1);
   ev.Append(10, 20, t - 1000, 0);
   ev.SortByTime();
   EventStream all;
@@ -77,7 +79,8 @@ TEST(GtMap, TooFewPointsKeepsThePreviousMap) {
   map.t_ns = 7;
   EventStream ev;
   const int64_t t = 300 * kNsPerMs;
-  for (int i = 0; i < 499; ++i) ev.Append(static_cast<uint16_t>(i % 300), static_cast<uint16_t>(50 + i / 300), t - 100 + i / 10, 1);
+  for (int i = 0; i < 499; ++i)
+    ev.Append(static_cast<uint16_t>(i % 300), static_cast<uint16_t>(50 + i / 300), t - 100 + i / 10, 1);
   GtMapRefresh info;
   ASSERT_TRUE(b.Refresh(t, ev, &map, &info).ok());
   EXPECT_FALSE(info.replaced);

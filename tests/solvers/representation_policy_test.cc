@@ -18,7 +18,7 @@ TEST(Policy, TsemSwitchesExactlyBelowThreshold) {
   EXPECT_EQ(p->name(), "tsem");
   EXPECT_EQ(p->lambda_mode(), LambdaMode::kEsvo);
   EXPECT_EQ(p->Decide(Ctx(30.999999)), RepresentationKind::kEm);
-  EXPECT_EQ(p->Decide(Ctx(31.0)), RepresentationKind::kTs);   // not below: stays TS
+  EXPECT_EQ(p->Decide(Ctx(31.0)), RepresentationKind::kTs);  // not below: stays TS
   EXPECT_EQ(p->Decide(Ctx(31.000001)), RepresentationKind::kTs);
   EXPECT_EQ(p->Decide(Ctx(0.0)), RepresentationKind::kEm);
   // Decided afresh each frame (no hysteresis).

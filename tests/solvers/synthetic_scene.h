@@ -7,13 +7,12 @@
 //    known pose: Ibar = 255 (1 - max_i exp(-d_i^2 / 2 sigma^2)), d_i the pixel
 //    distance to the projection of point i (sub-pixel exact);
 //  * events at the projected pixels, for building real TS / EM images.
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/camera.h"
 #include "core/events.h"
@@ -27,7 +26,8 @@ inline StereoRig Rig() { return StereoRig::Rectified(346, 260, 200.0, 173.0, 130
 
 // Segments in fronto-parallel planes at depths 0.8 .. 1.6 m, random
 // orientations, points every ~0.5 px, all visible from the identity pose.
-inline std::vector<Eigen::Vector3d> TexturedPoints(const PinholeCamera& cam, uint64_t seed, int segments = 40) {
+inline std::vector<Eigen::Vector3d> TexturedPoints(const PinholeCamera& cam, uint64_t seed,
+                                                   int segments = 40) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   std::vector<Eigen::Vector3d> pts;
@@ -58,8 +58,10 @@ inline std::vector<Eigen::Vector3d> HorizontalLinePoints(const PinholeCamera& ca
   return pts;
 }
 
-inline std::unique_ptr<TrackingImage> RenderNegative(const PinholeCamera& cam, const std::vector<Eigen::Vector3d>& pts,
-                                                     const SE3& T_cur_ref, double sigma_px, int64_t t_ns = 0) {
+inline std::unique_ptr<TrackingImage> RenderNegative(const PinholeCamera& cam,
+                                                     const std::vector<Eigen::Vector3d>& pts,
+                                                     const SE3& T_cur_ref, double sigma_px,
+                                                     int64_t t_ns = 0) {
   const int W = cam.width, H = cam.height;
   std::vector<float> best(static_cast<size_t>(W) * H, 0.0f);
   const int r = static_cast<int>(std::ceil(4 * sigma_px));
@@ -83,8 +85,9 @@ inline std::unique_ptr<TrackingImage> RenderNegative(const PinholeCamera& cam, c
 // `repeats` events per point at its rounded pixel and its neighbours within
 // `radius` px (a (2 radius + 1)^2 footprint: thick edges), spread over
 // [t_end - span, t_end] in time order (polarity alternating).
-inline EventStream EventsAt(const PinholeCamera& cam, const std::vector<Eigen::Vector3d>& pts, const SE3& T_cur_ref,
-                            int64_t t_end_ns, int64_t span_ns, int repeats = 1, int radius = 0) {
+inline EventStream EventsAt(const PinholeCamera& cam, const std::vector<Eigen::Vector3d>& pts,
+                            const SE3& T_cur_ref, int64_t t_end_ns, int64_t span_ns, int repeats = 1,
+                            int radius = 0) {
   std::vector<std::pair<int, int>> px;
   for (const Eigen::Vector3d& pr : pts) {
     const Eigen::Vector3d p = T_cur_ref * pr;
@@ -102,7 +105,8 @@ inline EventStream EventsAt(const PinholeCamera& cam, const std::vector<Eigen::V
   for (size_t i = 0; i < n; ++i) {
     const auto& q = px[i % px.size()];
     const int64_t t = t_end_ns - span_ns + static_cast<int64_t>((span_ns * static_cast<double>(i + 1)) / n);
-    ev.Append(static_cast<uint16_t>(q.first), static_cast<uint16_t>(q.second), t, static_cast<uint8_t>(i & 1));
+    ev.Append(static_cast<uint16_t>(q.first), static_cast<uint16_t>(q.second), t,
+              static_cast<uint8_t>(i & 1));
   }
   return ev;
 }

@@ -75,8 +75,8 @@ TEST_P(TrackerRepresentation, RecoversPerturbationOnTsAndEm) {
   const EventStream ev = test_scene::EventsAt(cam, pts, kTrue, t, kNsPerMs / 10, 1, 1);
   // 3-px-wide synthetic edges and a 7x7 blur, so that the 3 px start lies
   // inside the basin (real TS edges carry a motion trail that widens it).
-  YamlReader r = YamlReader::FromString(rep == "em" ? "num_events: 200000\nblur_kernel: 7\n" : "blur_kernel: 7\n",
-                                        "test.yaml");
+  YamlReader r = YamlReader::FromString(
+      rep == "em" ? "num_events: 200000\nblur_kernel: 7\n" : "blur_kernel: 7\n", "test.yaml");
   auto representation = CreateRepresentation(rep, &r, rig, CameraSide::kLeft);
   representation->AddEvents(ev.All());
   const auto img = representation->Build(t);
@@ -86,7 +86,8 @@ TEST_P(TrackerRepresentation, RecoversPerturbationOnTsAndEm) {
   o.function_tolerance = 1e-6;  // converge fully: this checks the basin and the precision
   const Tracker tracker(o);
   SE3 T_world_est;
-  const TrackResult res = tracker.Track(*img, MapOf(pts), (Perturbation() * kTrue).inverse(), cam, 3, &T_world_est);
+  const TrackResult res =
+      tracker.Track(*img, MapOf(pts), (Perturbation() * kTrue).inverse(), cam, 3, &T_world_est);
   ASSERT_TRUE(res.ok) << res.lost_reason;
   ExpectPoseNear(T_world_est.inverse(), kTrue, 1e-3, 0.05);
 }
@@ -109,7 +110,7 @@ TEST(Tracker, RobustLossesResistThirtyPercentOutliers) {
     o.loss = loss;
     o.loss_scale = loss == "tukey" ? 100.0 : 50.0;
     o.max_iterations = 30;
-  o.function_tolerance = 1e-6;  // converge fully: this checks the basin and the precision
+    o.function_tolerance = 1e-6;  // converge fully: this checks the basin and the precision
     o.max_points = 4000;
     o.min_inlier_fraction = 0.0;
     const Tracker tracker(o);
@@ -163,9 +164,8 @@ TEST(Tracker, ReportsImplausibleJumpAndNoInliers) {
   // On failure the returned pose is the initial guess, not a wrong one.
   EXPECT_LT((T.translation() - T_init.translation()).norm(), 1e-12);
   // A blank image: nothing matches the map.
-  const auto blank = std::make_unique<TrackingImage>(cam.width, cam.height,
-                                                     std::vector<float>(cam.width * cam.height, 255.f),
-                                                     std::vector<uint8_t>(), 0);
+  const auto blank = std::make_unique<TrackingImage>(
+      cam.width, cam.height, std::vector<float>(cam.width * cam.height, 255.f), std::vector<uint8_t>(), 0);
   const TrackResult rb = Tracker(TrackerOptions()).Track(*blank, MapOf(pts), T_init, cam, 1, &T);
   EXPECT_FALSE(rb.ok);
   EXPECT_NE(rb.lost_reason.find("inliers"), std::string::npos) << rb.lost_reason;
@@ -217,14 +217,16 @@ TEST(Tracker, SolvesInTheMapReferenceFrame) {
 TEST(TrackerOptions, ReadAndCheck) {
   TrackerOptions o;
   YamlReader r = YamlReader::FromString(
-      "parameterization: se3\nloss: cauchy\nloss_scale: 20\nmax_points: 1500\nlinear_solver: dense_qr\n", "t.yaml");
+      "parameterization: se3\nloss: cauchy\nloss_scale: 20\nmax_points: 1500\nlinear_solver: dense_qr\n",
+      "t.yaml");
   o.Read(r);
   EXPECT_EQ(o.parameterization, "se3");
   EXPECT_EQ(o.loss, "cauchy");
   EXPECT_EQ(o.max_points, 1500);
   EXPECT_EQ(o.linear_solver, "dense_qr");
-  for (const char* bad : {"parameterization: quat\n", "loss: l3\n", "max_iterations: 0\n", "linear_solver: sparse\n",
-                          "max_pts: 3\n", "max_points: many\n", "motion_model: imu\n"}) {
+  for (const char* bad :
+       {"parameterization: quat\n", "loss: l3\n", "max_iterations: 0\n", "linear_solver: sparse\n",
+        "max_pts: 3\n", "max_points: many\n", "motion_model: imu\n"}) {
     TrackerOptions b;
     YamlReader rb = YamlReader::FromString(bad, "t.yaml");
     try {
