@@ -5,7 +5,6 @@
 #include <sys/stat.h>
 
 #include <cstdio>
-
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
@@ -36,10 +35,12 @@ bool SafeToWrite(const std::string& dir) {
 }
 
 int RunConvert(const std::vector<std::string>& args) {
-  if (args.size() != 1) return Fail("convert", "expected exactly one input PATH (see evtrack convert --help)");
+  if (args.size() != 1)
+    return Fail("convert", "expected exactly one input PATH (see evtrack convert --help)");
   if (FLAGS_out.empty()) return Fail("convert", "--out DIR is required");
   if (!SafeToWrite(FLAGS_out))
-    return Fail("convert", FLAGS_out + ": exists and is neither empty nor a sequence folder; refusing to write into it");
+    return Fail("convert",
+                FLAGS_out + ": exists and is neither empty nor a sequence folder; refusing to write into it");
   if (FLAGS_start != -1 && FLAGS_start < 0) return Fail("convert", "--start must be >= 0 seconds");
   if (FLAGS_end != -1 && FLAGS_end < 0) return Fail("convert", "--end must be >= 0 seconds");
   if (FLAGS_start >= 0 && FLAGS_end >= 0 && FLAGS_end <= FLAGS_start)
@@ -75,25 +76,29 @@ int RunConvert(const std::vector<std::string>& args) {
                         {"depth", written->has_depth()}};
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("%s (%s) -> %s\n  duration:     %.3f s from %s s\n  stereo:       %s\n  ground truth: %zu poses\n"
-                "  depth:        %s\n",
-                args[0].c_str(), seq->format().c_str(), FLAGS_out.c_str(),
-                NsToSec(written->t_end_ns() - written->t_begin_ns()), FormatSec9(written->t_begin_ns()).c_str(),
-                written->has_right() ? "yes" : "no", gt ? gt->size() : size_t{0}, written->has_depth() ? "yes" : "no");
+    std::printf(
+        "%s (%s) -> %s\n  duration:     %.3f s from %s s\n  stereo:       %s\n  ground truth: %zu poses\n"
+        "  depth:        %s\n",
+        args[0].c_str(), seq->format().c_str(), FLAGS_out.c_str(),
+        NsToSec(written->t_end_ns() - written->t_begin_ns()), FormatSec9(written->t_begin_ns()).c_str(),
+        written->has_right() ? "yes" : "no", gt ? gt->size() : size_t{0},
+        written->has_depth() ? "yes" : "no");
   }
   return 0;
 }
 
 }  // namespace
 
-EVTRACK_REGISTER_COMMAND(kConvert,
-                         {"convert", "writes any readable input (or a time slice of it) in the project's sequence format",
-                          "evtrack convert PATH --out DIR [--start S] [--end S] [--dataset configs/datasets/X.yaml] "
-                          "[--json]\n\n"
-                          "PATH: a ROS bag, an MVSEC or DSEC HDF5 file, an Event Camera Dataset folder, a sequence\n"
-                          "folder or a built-in name. --start/--end: seconds from the beginning of the input.\n"
-                          "DIR must be missing, empty or a sequence folder (then rewritten).",
-                          {"out", "start", "end", "dataset"}, &RunConvert});
+EVTRACK_REGISTER_COMMAND(
+    kConvert, {"convert",
+               "writes any readable input (or a time slice of it) in the project's sequence format",
+               "evtrack convert PATH --out DIR [--start S] [--end S] [--dataset configs/datasets/X.yaml] "
+               "[--json]\n\n"
+               "PATH: a ROS bag, an MVSEC or DSEC HDF5 file, an Event Camera Dataset folder, a sequence\n"
+               "folder or a built-in name. --start/--end: seconds from the beginning of the input.\n"
+               "DIR must be missing, empty or a sequence folder (then rewritten).",
+               {"out", "start", "end", "dataset"},
+               &RunConvert});
 
 }  // namespace app
 }  // namespace evtrack

@@ -1,7 +1,6 @@
 // evtrack eval --gt GT --est EST: ATE / RPE of an estimate against ground truth.
 #include <cmath>
 #include <cstdio>
-
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
@@ -75,14 +74,17 @@ int RunEval(const std::vector<std::string>& args) {
     return 0;
   }
   std::printf("%s vs %s\n", FLAGS_est.c_str(), FLAGS_gt.c_str());
-  std::printf("  matched poses: %zu of %zu estimated, %zu ground truth (%s, max-dt %.4g s)\n", e.matched_poses,
-              e.est_poses, e.gt_poses, AssociationRuleName(o.assoc), o.max_dt_s);
+  std::printf("  matched poses: %zu of %zu estimated, %zu ground truth (%s, max-dt %.4g s)\n",
+              e.matched_poses, e.est_poses, e.gt_poses, AssociationRuleName(o.assoc), o.max_dt_s);
   std::printf("  alignment:     %s%s\n", AlignmentMethodName(o.align),
-              o.align == AlignmentMethod::kSim3 ? (" (scale " + std::to_string(e.alignment.scale) + ")").c_str() : "");
+              o.align == AlignmentMethod::kSim3
+                  ? (" (scale " + std::to_string(e.alignment.scale) + ")").c_str()
+                  : "");
   std::printf("  ATE [m]:       rmse %.4f  mean %.4f  median %.4f  max %.4f\n", e.ate_rmse_m, e.ate_mean_m,
               e.ate_median_m, e.ate_max_m);
   std::printf("  rotation:      rmse %.3f deg\n", e.rot_rmse_deg);
-  const std::string delta = o.rpe_delta_m > 0 ? std::to_string(o.rpe_delta_m) + " m" : std::to_string(o.rpe_delta_s) + " s";
+  const std::string delta =
+      o.rpe_delta_m > 0 ? std::to_string(o.rpe_delta_m) + " m" : std::to_string(o.rpe_delta_s) + " s";
   if (has_rpe) {
     std::printf("  RPE (%s):  translation rmse %.4f m  rotation rmse %.3f deg  (%zu pairs)\n", delta.c_str(),
                 e.rpe_trans_rmse_m, e.rpe_rot_rmse_deg, e.rpe_pairs);
@@ -94,14 +96,17 @@ int RunEval(const std::vector<std::string>& args) {
 
 }  // namespace
 
-EVTRACK_REGISTER_COMMAND(kEval, {"eval", "ATE / RPE of an estimated trajectory against ground truth",
-                                 "evtrack eval --gt GT.txt --est EST.txt [--align se3|sim3|posyaw|none] "
-                                 "[--max-dt 0.02]\n    [--assoc unique|nearest] [--rpe-delta S | --rpe-delta-m D] "
-                                 "[--json]\n\n"
-                                 "Associates stamps (rpg_trajectory_evaluation's or evo's rule), aligns all matched\n"
-                                 "poses (Umeyama), prints ATE (translation RMSE/mean/median/max, rotation RMSE) and\n"
-                                 "RPE. Refuses fewer than 3 matched poses and unsorted stamps.",
-                                 {"gt", "est", "align", "max_dt", "assoc", "rpe_delta", "rpe_delta_m"}, &RunEval});
+EVTRACK_REGISTER_COMMAND(
+    kEval, {"eval",
+            "ATE / RPE of an estimated trajectory against ground truth",
+            "evtrack eval --gt GT.txt --est EST.txt [--align se3|sim3|posyaw|none] "
+            "[--max-dt 0.02]\n    [--assoc unique|nearest] [--rpe-delta S | --rpe-delta-m D] "
+            "[--json]\n\n"
+            "Associates stamps (rpg_trajectory_evaluation's or evo's rule), aligns all matched\n"
+            "poses (Umeyama), prints ATE (translation RMSE/mean/median/max, rotation RMSE) and\n"
+            "RPE. Refuses fewer than 3 matched poses and unsorted stamps.",
+            {"gt", "est", "align", "max_dt", "assoc", "rpe_delta", "rpe_delta_m"},
+            &RunEval});
 
 }  // namespace app
 }  // namespace evtrack

@@ -1,6 +1,5 @@
 // evtrack info PATH: summarises a TUM trajectory or any readable sequence.
 #include <cstdio>
-
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
@@ -98,11 +97,13 @@ int InfoSequence(const std::string& path) {
   }
   std::printf("%s: %s sequence '%s'\n", path.c_str(), seq->format().c_str(), seq->name().c_str());
   std::printf("  duration:     %.3f s (from %s s)\n", duration, FormatSec9(seq->t_begin_ns()).c_str());
-  std::printf("  resolution:   %d x %d%s\n", cam.width, cam.height, seq->has_right() ? " (stereo)" : " (monocular)");
+  std::printf("  resolution:   %d x %d%s\n", cam.width, cam.height,
+              seq->has_right() ? " (stereo)" : " (monocular)");
   std::printf("  events left:  %llu\n", static_cast<unsigned long long>(left.total));
   if (seq->has_right()) std::printf("  events right: %llu\n", static_cast<unsigned long long>(right.total));
-  std::printf("  events:       %llu (%llu positive, %llu negative)\n", static_cast<unsigned long long>(all.total),
-              static_cast<unsigned long long>(all.positive), static_cast<unsigned long long>(all.negative));
+  std::printf("  events:       %llu (%llu positive, %llu negative)\n",
+              static_cast<unsigned long long>(all.total), static_cast<unsigned long long>(all.positive),
+              static_cast<unsigned long long>(all.negative));
   std::printf("  ground truth: %zu poses\n", gt ? gt->size() : size_t{0});
   std::printf("  depth:        %s\n", seq->has_depth() ? "yes" : "no");
   for (const TopicInfo& t : seq->topics())
@@ -120,11 +121,14 @@ int RunInfo(const std::vector<std::string>& args) {
 
 }  // namespace
 
-EVTRACK_REGISTER_COMMAND(kInfo, {"info", "summarises any readable input: format, counts, duration, resolution",
-                                 "evtrack info PATH|NAME [--dataset configs/datasets/X.yaml] [--json]\n\n"
-                                 "PATH: a TUM trajectory (.txt, 8 columns), a sequence folder, a bag, an HDF5\n"
-                                 "file, an Event Camera Dataset folder, or a built-in sequence name.",
-                                 {"dataset", "duration", "seed"}, &RunInfo});
+EVTRACK_REGISTER_COMMAND(kInfo,
+                         {"info",
+                          "summarises any readable input: format, counts, duration, resolution",
+                          "evtrack info PATH|NAME [--dataset configs/datasets/X.yaml] [--json]\n\n"
+                          "PATH: a TUM trajectory (.txt, 8 columns), a sequence folder, a bag, an HDF5\n"
+                          "file, an Event Camera Dataset folder, or a built-in sequence name.",
+                          {"dataset", "duration", "seed"},
+                          &RunInfo});
 
 }  // namespace app
 }  // namespace evtrack

@@ -3,7 +3,6 @@
 #include <sys/stat.h>
 
 #include <cstdio>
-
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
@@ -42,7 +41,8 @@ nlohmann::json CountsJson(const EventCounts& c) {
 }
 
 int RunSimulate(const std::vector<std::string>& args) {
-  if (!args.empty()) return Fail("simulate", "unexpected argument '" + args[0] + "' (see evtrack simulate --help)");
+  if (!args.empty())
+    return Fail("simulate", "unexpected argument '" + args[0] + "' (see evtrack simulate --help)");
   std::string names;
   for (const std::string& n : BuiltinSequenceNames()) names += (names.empty() ? "" : ", ") + n;
   if (FLAGS_sequence.empty()) return Fail("simulate", "missing --sequence NAME (one of: " + names + ")");
@@ -59,7 +59,8 @@ int RunSimulate(const std::vector<std::string>& args) {
   if (!s.ok()) return Fail("simulate", s.message());
   spec.hover = sim::HoverTimingForDuration(o.duration_s);
   if (!SafeToWrite(FLAGS_out))
-    return Fail("simulate", FLAGS_out + ": exists and is neither empty nor a sequence folder; refusing to write into it");
+    return Fail("simulate",
+                FLAGS_out + ": exists and is neither empty nor a sequence folder; refusing to write into it");
   s = MakeDirs(FLAGS_out);
   if (!s.ok()) return Fail("simulate", s.message());
   sim::SimulationSummary sum;
@@ -74,7 +75,8 @@ int RunSimulate(const std::vector<std::string>& args) {
     j["seed"] = o.seed;
     j["width"] = o.width;
     j["height"] = o.height;
-    j["events"] = {{"left", CountsJson(sum.left)}, {"right", CountsJson(sum.right)},
+    j["events"] = {{"left", CountsJson(sum.left)},
+                   {"right", CountsJson(sum.right)},
                    {"total", sum.left.total + sum.right.total}};
     j["event_rate_per_s"] = {{"left", rate_l}, {"right", rate_r}};
     j["noise_events"] = {{"left", sum.noise_left}, {"right", sum.noise_right}};
@@ -92,12 +94,14 @@ int RunSimulate(const std::vector<std::string>& args) {
               static_cast<unsigned long long>(o.seed), o.width, o.height, o.focal_px, o.baseline_m);
   std::printf("  events left:  %llu (%.0f ev/s; %llu positive, %llu noise)\n",
               static_cast<unsigned long long>(sum.left.total), rate_l,
-              static_cast<unsigned long long>(sum.left.positive), static_cast<unsigned long long>(sum.noise_left));
+              static_cast<unsigned long long>(sum.left.positive),
+              static_cast<unsigned long long>(sum.noise_left));
   std::printf("  events right: %llu (%.0f ev/s; %llu positive, %llu noise)\n",
               static_cast<unsigned long long>(sum.right.total), rate_r,
-              static_cast<unsigned long long>(sum.right.positive), static_cast<unsigned long long>(sum.noise_right));
-  std::printf("  motion:       mean speed %.2f m/s, max rotation %.1f deg; %llu render steps\n", sum.mean_speed_mps,
-              sum.max_rotation_deg, static_cast<unsigned long long>(sum.steps));
+              static_cast<unsigned long long>(sum.right.positive),
+              static_cast<unsigned long long>(sum.noise_right));
+  std::printf("  motion:       mean speed %.2f m/s, max rotation %.1f deg; %llu render steps\n",
+              sum.mean_speed_mps, sum.max_rotation_deg, static_cast<unsigned long long>(sum.steps));
   std::printf("  depth:        %llu frames at %g Hz; ground truth at %g Hz\n",
               static_cast<unsigned long long>(sum.depth_frames), o.depth_rate_hz, o.gt_rate_hz);
   std::printf("  generated in  %.1f s\n", sum.wall_time_s);
@@ -107,7 +111,8 @@ int RunSimulate(const std::vector<std::string>& args) {
 }  // namespace
 
 EVTRACK_REGISTER_COMMAND(kSimulate,
-                         {"simulate", "writes a built-in synthetic stereo sequence",
+                         {"simulate",
+                          "writes a built-in synthetic stereo sequence",
                           "evtrack simulate --sequence NAME --out DIR [--duration S] [--seed N] [--json]\n\n"
                           "NAME: simu_office_planar, simu_poster_planar, simu_checkerboard_planar,\n"
                           "simu_office_6dof, simu_poster_6dof, simu_checkerboard_6dof, simu_office_hover,\n"
@@ -115,7 +120,8 @@ EVTRACK_REGISTER_COMMAND(kSimulate,
                           "format (sequence.yaml, calib.yaml, events/{left,right}.h5, groundtruth.txt,\n"
                           "depth/left.h5). A progress bar is drawn on a terminal; a summary is printed\n"
                           "at the end (--json: one object).",
-                          {"sequence", "out", "duration", "seed"}, &RunSimulate});
+                          {"sequence", "out", "duration", "seed"},
+                          &RunSimulate});
 
 }  // namespace app
 }  // namespace evtrack

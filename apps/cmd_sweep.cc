@@ -5,9 +5,8 @@
 #include <climits>
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
@@ -58,7 +57,8 @@ std::string ConfigPath(const std::string& out_dir) {
   std::string text;
   if (ReadTextFile(out_dir + "/sweep.json", &text).ok()) {
     const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-    if (j.is_object() && j.contains("config") && j["config"].is_string()) return j["config"].get<std::string>();
+    if (j.is_object() && j.contains("config") && j["config"].is_string())
+      return j["config"].get<std::string>();
   }
   return "";
 }
@@ -79,7 +79,8 @@ int Report(const SweepConfig& config, const std::string& out_dir, const SweepRun
     std::vector<Trajectory> gts;
     for (const SweepSequence& seq : config.sequences) {
       Trajectory gt;
-      if (!opts.load_groundtruth(config, seq, config.vary_sequence_seed ? config.sequence_seed : -1, &gt).ok())
+      if (!opts.load_groundtruth(config, seq, config.vary_sequence_seed ? config.sequence_seed : -1, &gt)
+               .ok())
         gt = Trajectory();
       gts.push_back(gt);
     }
@@ -95,7 +96,8 @@ int Report(const SweepConfig& config, const std::string& out_dir, const SweepRun
       plot_files = SplitSpaces(text);
       plots_note = out_dir + "/plots/";
     } else if (code == 77) {
-      plots_note = "skipped: /usr/bin/python3 has no matplotlib (install python3-matplotlib; see " + log + ")";
+      plots_note =
+          "skipped: /usr/bin/python3 has no matplotlib (install python3-matplotlib; see " + log + ")";
     } else {
       plots_note = "plot script failed with code " + std::to_string(code) + " (see " + log + ")";
     }
@@ -124,8 +126,8 @@ int Report(const SweepConfig& config, const std::string& out_dir, const SweepRun
     std::printf("%s\n", j.dump().c_str());
   } else {
     if (summary)
-      std::printf("sweep '%s': %zu runs, %zu already finished, %zu run now, %zu errors\n\n", config.name.c_str(),
-                  summary->total, summary->skipped, summary->ran, summary->errors);
+      std::printf("sweep '%s': %zu runs, %zu already finished, %zu run now, %zu errors\n\n",
+                  config.name.c_str(), summary->total, summary->skipped, summary->ran, summary->errors);
     std::printf("%s\n", tables.ate_md.c_str());
     if (!tables.lambda_md.empty()) std::printf("%s\n", tables.lambda_md.c_str());
     std::printf("tables: %s/table_ate.md, table_ate.csv, table_time.md%s\n", out_dir.c_str(),
@@ -134,7 +136,8 @@ int Report(const SweepConfig& config, const std::string& out_dir, const SweepRun
     if (missing) std::printf("missing: %zu run(s) without a result (re-run the sweep to resume)\n", missing);
   }
   if (summary)
-    for (const std::string& m : summary->error_messages) std::fprintf(stderr, "evtrack sweep: run error: %s\n", m.c_str());
+    for (const std::string& m : summary->error_messages)
+      std::fprintf(stderr, "evtrack sweep: run error: %s\n", m.c_str());
   return errors ? 1 : 0;
 }
 
@@ -171,10 +174,11 @@ int RunSweepCommand(const std::vector<std::string>& args) {
     if (opts.validate_config) {
       std::string last;
       for (const SweepJob& j : ExpandJobs(config))
-        if (j.effective_config != last) opts.validate_config(last = j.effective_config, "variant '" + j.column + "'");
+        if (j.effective_config != last)
+          opts.validate_config(last = j.effective_config, "variant '" + j.column + "'");
     }
     std::vector<std::string> cmd = {SelfPath(), "sweep", "--config", fs::absolute(config.file).string(),
-                                    "--out", out_dir};
+                                    "--out",    out_dir};
     if (FLAGS_trials > 0) cmd.insert(cmd.end(), {"--trials", std::to_string(FLAGS_trials)});
     if (FLAGS_duration > 0) cmd.insert(cmd.end(), {"--duration", FormatNumberLabel(FLAGS_duration)});
     if (!FLAGS_tracker.empty()) cmd.insert(cmd.end(), {"--tracker", FLAGS_tracker});
@@ -182,14 +186,16 @@ int RunSweepCommand(const std::vector<std::string>& args) {
     const Status s = EmitJobs(config, out_dir, cmd, &n);
     if (!s.ok()) return Fail("sweep", s.message());
     if (FLAGS_json) {
-      std::printf("%s\n", nlohmann::json({{"jobs", n}, {"jobs_txt", out_dir + "/jobs.txt"},
-                                          {"slurm", out_dir + "/slurm.sh"}})
-                              .dump()
-                              .c_str());
+      std::printf(
+          "%s\n",
+          nlohmann::json({{"jobs", n}, {"jobs_txt", out_dir + "/jobs.txt"}, {"slurm", out_dir + "/slurm.sh"}})
+              .dump()
+              .c_str());
     } else {
-      std::printf("%zu jobs written:\n  %s/jobs.txt   run with: parallel -j N < %s/jobs.txt\n"
-                  "  %s/slurm.sh   submit with: sbatch %s/slurm.sh\nthen: %s --collect\n",
-                  n, out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), ShellQuote(cmd).c_str());
+      std::printf(
+          "%zu jobs written:\n  %s/jobs.txt   run with: parallel -j N < %s/jobs.txt\n"
+          "  %s/slurm.sh   submit with: sbatch %s/slurm.sh\nthen: %s --collect\n",
+          n, out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), ShellQuote(cmd).c_str());
     }
     return 0;
   }
@@ -215,16 +221,18 @@ int RunSweepCommand(const std::vector<std::string>& args) {
 
 }  // namespace
 
-EVTRACK_REGISTER_COMMAND(kSweep, {"sweep", "runs a matrix of tracker variants x sequences x trials, writes tables and plots",
-                                  "evtrack sweep --config configs/sweeps/X.yaml --out DIR [--jobs N] [--trials N]\n"
-                                  "    [--duration S] [--noplots] [--emit-jobs | --collect | --job N]\n\n"
-                                  "Each run is a separate `evtrack track` process with the variant's effective config\n"
-                                  "(base + overrides) written into its run folder. Finished runs are skipped on\n"
-                                  "resume; results appear atomically. Writes DIR/table_ate.md/.csv, table_time.md,\n"
-                                  "table_lambda.md (with a lambda_th axis) and DIR/plots/.",
-                                  {"config", "out", "jobs", "emit_jobs", "collect", "job", "trials", "duration",
-                                   "plots", "tracker"},
-                                  &RunSweepCommand});
+EVTRACK_REGISTER_COMMAND(
+    kSweep,
+    {"sweep",
+     "runs a matrix of tracker variants x sequences x trials, writes tables and plots",
+     "evtrack sweep --config configs/sweeps/X.yaml --out DIR [--jobs N] [--trials N]\n"
+     "    [--duration S] [--noplots] [--emit-jobs | --collect | --job N]\n\n"
+     "Each run is a separate `evtrack track` process with the variant's effective config\n"
+     "(base + overrides) written into its run folder. Finished runs are skipped on\n"
+     "resume; results appear atomically. Writes DIR/table_ate.md/.csv, table_time.md,\n"
+     "table_lambda.md (with a lambda_th axis) and DIR/plots/.",
+     {"config", "out", "jobs", "emit_jobs", "collect", "job", "trials", "duration", "plots", "tracker"},
+     &RunSweepCommand});
 
 }  // namespace app
 }  // namespace evtrack

@@ -21,8 +21,8 @@ namespace app {
 
 struct Command {
   std::string name;
-  std::string summary;   // one line for `evtrack --help`
-  std::string usage;     // synopsis line(s) and description for `evtrack SUB --help`
+  std::string summary;             // one line for `evtrack --help`
+  std::string usage;               // synopsis line(s) and description for `evtrack SUB --help`
   std::vector<std::string> flags;  // gflags names this command accepts
   std::function<int(const std::vector<std::string>& positional)> run;
 };

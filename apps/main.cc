@@ -1,14 +1,14 @@
 // `evtrack`: one program, subcommands registered from apps/cmd_*.cc.
-#include <cstdio>
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <cstring>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <gflags/gflags.h>
-#include <glog/logging.h>
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
@@ -43,7 +43,8 @@ void PrintMainHelp(FILE* out) {
                "subcommands:\n");
   std::vector<const Command*> sorted;
   for (const Command& c : Commands()) sorted.push_back(&c);
-  std::sort(sorted.begin(), sorted.end(), [](const Command* a, const Command* b) { return a->name < b->name; });
+  std::sort(sorted.begin(), sorted.end(),
+            [](const Command* a, const Command* b) { return a->name < b->name; });
   for (const Command* c : sorted) std::fprintf(out, "  %-10s %s\n", c->name.c_str(), c->summary.c_str());
   std::fprintf(out, "\ncommon flags: --json (machine-readable output), --verbose or --v=1 (more logging)\n");
 }
@@ -59,8 +60,8 @@ void PrintCommandHelp(const Command& c, FILE* out) {
     std::string def = info.type == "string" ? "\"" + info.default_value + "\"" : info.default_value;
     std::string shown = n;
     std::replace(shown.begin(), shown.end(), '_', '-');
-    std::fprintf(out, "  --%-16s %s (%s, default %s)\n", shown.c_str(), info.description.c_str(), info.type.c_str(),
-                 def.c_str());
+    std::fprintf(out, "  --%-16s %s (%s, default %s)\n", shown.c_str(), info.description.c_str(),
+                 info.type.c_str(), def.c_str());
   }
 }
 

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <limits>
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
@@ -10,18 +9,25 @@ namespace evtrack {
 
 const char* DistortionModelName(DistortionModel m) {
   switch (m) {
-    case DistortionModel::kNone: return "none";
-    case DistortionModel::kRadTan: return "radtan";
-    case DistortionModel::kEquidistant: return "equidistant";
+    case DistortionModel::kNone:
+      return "none";
+    case DistortionModel::kRadTan:
+      return "radtan";
+    case DistortionModel::kEquidistant:
+      return "equidistant";
   }
   return "?";
 }
 
 bool ParseDistortionModel(const std::string& name, DistortionModel* m) {
-  if (name == "none" || name.empty()) *m = DistortionModel::kNone;
-  else if (name == "radtan" || name == "plumb_bob" || name == "radial-tangential") *m = DistortionModel::kRadTan;
-  else if (name == "equidistant" || name == "fisheye" || name == "kannala_brandt") *m = DistortionModel::kEquidistant;
-  else return false;
+  if (name == "none" || name.empty())
+    *m = DistortionModel::kNone;
+  else if (name == "radtan" || name == "plumb_bob" || name == "radial-tangential")
+    *m = DistortionModel::kRadTan;
+  else if (name == "equidistant" || name == "fisheye" || name == "kannala_brandt")
+    *m = DistortionModel::kEquidistant;
+  else
+    return false;
   return true;
 }
 
@@ -45,7 +51,8 @@ Eigen::Matrix3d PinholeCamera::K() const {
 Eigen::Vector2d PinholeCamera::Distort(const Eigen::Vector2d& xn) const {
   const double x = xn.x(), y = xn.y();
   switch (distortion) {
-    case DistortionModel::kNone: return xn;
+    case DistortionModel::kNone:
+      return xn;
     case DistortionModel::kRadTan: {
       const double k1 = coeffs[0], k2 = coeffs[1], p1 = coeffs[2], p2 = coeffs[3];
       const double k3 = coeffs.size() > 4 ? coeffs[4] : 0.0;
@@ -93,8 +100,7 @@ Eigen::Vector3d PinholeCamera::BackProject(const Eigen::Vector2d& px, double dep
   return Eigen::Vector3d(xn.x() * depth, xn.y() * depth, depth);
 }
 
-StereoRig StereoRig::Rectified(int width, int height, double f, double cx, double cy,
-                               double baseline_m) {
+StereoRig StereoRig::Rectified(int width, int height, double f, double cx, double cy, double baseline_m) {
   StereoRig rig;
   PinholeCamera cam;
   cam.width = width;
@@ -151,7 +157,8 @@ Status StereoRig::ComputeRectification() {
   rectified.cx = P1.at<double>(0, 2);
   rectified.cy = P1.at<double>(1, 2);
   baseline_m = -P2.at<double>(0, 3) / P2.at<double>(0, 0);
-  if (baseline_m < 0) return Status::Error("stereo rectification gave a negative baseline: is T_right_left inverted?");
+  if (baseline_m < 0)
+    return Status::Error("stereo rectification gave a negative baseline: is T_right_left inverted?");
   events_rectified = false;
   return Status::Ok();
 }

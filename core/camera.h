@@ -15,10 +15,9 @@
 // The tracker works in the RECTIFIED LEFT frame; trajectories in files hold
 // T_world_leftcam of the RAW left camera: T_world_raw = T_world_rect * T_rect_raw
 // with T_rect_raw = (R_rect_left, 0) (identity for simulated, pre-rectified rigs).
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/geometry.h"
 #include "core/status.h"
@@ -27,7 +26,8 @@ namespace evtrack {
 
 enum class DistortionModel { kNone, kRadTan, kEquidistant };
 const char* DistortionModelName(DistortionModel m);
-bool ParseDistortionModel(const std::string& name, DistortionModel* m);  // none|radtan|plumb_bob|equidistant|fisheye
+bool ParseDistortionModel(const std::string& name,
+                          DistortionModel* m);  // none|radtan|plumb_bob|equidistant|fisheye
 
 enum class CameraSide { kLeft = 0, kRight = 1 };
 
@@ -60,14 +60,14 @@ struct PinholeCamera {
 };
 
 struct StereoRig {
-  PinholeCamera left, right;     // raw cameras (events arrive in these pixels)
-  SE3 T_right_left;              // raw left -> raw right
+  PinholeCamera left, right;  // raw cameras (events arrive in these pixels)
+  SE3 T_right_left;           // raw left -> raw right
   Eigen::Matrix3d R_rect_left = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d R_rect_right = Eigen::Matrix3d::Identity();
-  PinholeCamera rectified;       // common rectified pinhole (no distortion)
-  double baseline_m = 0.0;       // rectified baseline
-  bool has_right = true;         // false for monocular sources
-  bool events_rectified = false; // true: event pixels are already rectified
+  PinholeCamera rectified;        // common rectified pinhole (no distortion)
+  double baseline_m = 0.0;        // rectified baseline
+  bool has_right = true;          // false for monocular sources
+  bool events_rectified = false;  // true: event pixels are already rectified
 
   // A rig that is rectified already (simulator): raw == rectified.
   static StereoRig Rectified(int width, int height, double f, double cx, double cy, double baseline_m);

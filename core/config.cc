@@ -58,12 +58,30 @@ bool Convert(const YAML::Node& n, T* out) {
 
 template <typename T>
 const char* TypeName();
-template <> const char* TypeName<bool>() { return "true or false"; }
-template <> const char* TypeName<int>() { return "an integer"; }
-template <> const char* TypeName<int64_t>() { return "an integer"; }
-template <> const char* TypeName<uint64_t>() { return "a non-negative integer"; }
-template <> const char* TypeName<double>() { return "a number"; }
-template <> const char* TypeName<std::string>() { return "a string"; }
+template <>
+const char* TypeName<bool>() {
+  return "true or false";
+}
+template <>
+const char* TypeName<int>() {
+  return "an integer";
+}
+template <>
+const char* TypeName<int64_t>() {
+  return "an integer";
+}
+template <>
+const char* TypeName<uint64_t>() {
+  return "a non-negative integer";
+}
+template <>
+const char* TypeName<double>() {
+  return "a number";
+}
+template <>
+const char* TypeName<std::string>() {
+  return "a string";
+}
 }  // namespace
 
 template <typename T>
@@ -78,12 +96,14 @@ void YamlReader::Get(const std::string& key, T* value) {
 
 template <typename E>
 static void GetVector(YamlReader* r, const YAML::Node& n, const std::string& key, std::vector<E>* value) {
-  if (!n.IsSequence()) r->Fail(key, std::string("expected a list of ") + TypeName<E>() + ", got " + Describe(n));
+  if (!n.IsSequence())
+    r->Fail(key, std::string("expected a list of ") + TypeName<E>() + ", got " + Describe(n));
   std::vector<E> out;
   for (size_t i = 0; i < n.size(); ++i) {
     E e;
     if (!Convert(n[i], &e))
-      r->Fail(key + "[" + std::to_string(i) + "]", std::string("expected ") + TypeName<E>() + ", got " + Describe(n[i]));
+      r->Fail(key + "[" + std::to_string(i) + "]",
+              std::string("expected ") + TypeName<E>() + ", got " + Describe(n[i]));
     out.push_back(e);
   }
   *value = out;

@@ -13,11 +13,11 @@
 //     void Read(YamlReader& r) { r.Get("decay_s", &decay_s); r.Finish(); }
 //     bool Check(std::string* why) const;
 //   };
+#include <yaml-cpp/yaml.h>
+
 #include <set>
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "core/status.h"
 

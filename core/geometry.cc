@@ -56,8 +56,7 @@ Eigen::Matrix3d LeftJacobianInvSO3(const Eigen::Vector3d& phi) {
 
 Eigen::Matrix3d CayleyToRotation(const Eigen::Vector3d& c) {
   const double n2 = c.squaredNorm();
-  return ((1.0 - n2) * Eigen::Matrix3d::Identity() + 2.0 * Hat(c) + 2.0 * c * c.transpose()) /
-         (1.0 + n2);
+  return ((1.0 - n2) * Eigen::Matrix3d::Identity() + 2.0 * Hat(c) + 2.0 * c * c.transpose()) / (1.0 + n2);
 }
 
 Eigen::Vector3d RotationToCayley(const Eigen::Matrix3d& R) {

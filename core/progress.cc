@@ -8,7 +8,8 @@
 namespace evtrack {
 
 ProgressBar::ProgressBar(std::string label, int64_t total, bool enabled)
-    : label_(std::move(label)), total_(std::max<int64_t>(total, 1)),
+    : label_(std::move(label)),
+      total_(std::max<int64_t>(total, 1)),
       enabled_(enabled && isatty(fileno(stderr))) {
   start_ = last_ = std::chrono::steady_clock::now();
 }
@@ -31,9 +32,9 @@ void ProgressBar::Draw(int64_t done) {
   const int fill = static_cast<int>(frac * width);
   std::string bar(fill, '#');
   bar.resize(width, '.');
-  std::fprintf(stderr, "\r%s [%s] %3d%% %lld/%lld  %.0fs elapsed, %.0fs left ", label_.c_str(),
-               bar.c_str(), static_cast<int>(frac * 100), static_cast<long long>(done),
-               static_cast<long long>(total_), elapsed, left);
+  std::fprintf(stderr, "\r%s [%s] %3d%% %lld/%lld  %.0fs elapsed, %.0fs left ", label_.c_str(), bar.c_str(),
+               static_cast<int>(frac * 100), static_cast<long long>(done), static_cast<long long>(total_),
+               elapsed, left);
   std::fflush(stderr);
 }
 

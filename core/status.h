@@ -37,8 +37,8 @@ inline void ThrowIfError(const Status& s) {
 
 }  // namespace evtrack
 
-#define EVTRACK_RETURN_IF_ERROR(expr)          \
-  do {                                         \
-    ::evtrack::Status _st = (expr);            \
-    if (!_st.ok()) return _st;                 \
+#define EVTRACK_RETURN_IF_ERROR(expr) \
+  do {                                \
+    ::evtrack::Status _st = (expr);   \
+    if (!_st.ok()) return _st;        \
   } while (0)

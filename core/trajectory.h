@@ -25,7 +25,7 @@ class Trajectory {
   const std::vector<StampedPose>& poses() const { return poses_; }
   std::vector<StampedPose>& mutable_poses() { return poses_; }
 
-  bool IsSorted() const;        // strictly increasing stamps
+  bool IsSorted() const;  // strictly increasing stamps
   void SortByTime();
   int64_t t_begin_ns() const { return poses_.front().t_ns; }
   int64_t t_end_ns() const { return poses_.back().t_ns; }

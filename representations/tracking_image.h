@@ -12,11 +12,11 @@
 // Ownership: the grid points into values_ and the interpolator refers to the
 // grid, so a TrackingImage is neither copyable nor movable; hold it by
 // std::unique_ptr / std::shared_ptr.
+#include <ceres/cubic_interpolation.h>
+
 #include <cstdint>
 #include <memory>
 #include <vector>
-
-#include <ceres/cubic_interpolation.h>
 
 namespace evtrack {
 
@@ -26,8 +26,7 @@ class TrackingImage {
   using Interpolator = ceres::BiCubicInterpolator<Grid>;
 
   // values: width*height, row-major; valid: same size (empty = all valid).
-  TrackingImage(int width, int height, std::vector<float> values, std::vector<uint8_t> valid,
-                int64_t t_ns);
+  TrackingImage(int width, int height, std::vector<float> values, std::vector<uint8_t> valid, int64_t t_ns);
   TrackingImage(const TrackingImage&) = delete;
   TrackingImage& operator=(const TrackingImage&) = delete;
 

@@ -1,8 +1,7 @@
 #include "core/eval/alignment.h"
 
-#include <cmath>
-
 #include <Eigen/SVD>
+#include <cmath>
 
 namespace evtrack {
 
@@ -23,10 +22,14 @@ bool ParseAlignmentMethod(const std::string& name, AlignmentMethod* method) {
 
 const char* AlignmentMethodName(AlignmentMethod method) {
   switch (method) {
-    case AlignmentMethod::kSe3: return "se3";
-    case AlignmentMethod::kSim3: return "sim3";
-    case AlignmentMethod::kPosYaw: return "posyaw";
-    case AlignmentMethod::kNone: return "none";
+    case AlignmentMethod::kSe3:
+      return "se3";
+    case AlignmentMethod::kSim3:
+      return "sim3";
+    case AlignmentMethod::kPosYaw:
+      return "posyaw";
+    case AlignmentMethod::kNone:
+      return "none";
   }
   return "?";
 }
@@ -72,7 +75,8 @@ Status UmeyamaAlignment(const std::vector<Eigen::Vector3d>& model, const std::ve
   if (known_scale) {
     r.scale = 1.0;
   } else {
-    if (!(sigma2 > 1e-300)) return Status::Error("alignment: sim3 needs estimated positions that are not all equal");
+    if (!(sigma2 > 1e-300))
+      return Status::Error("alignment: sim3 needs estimated positions that are not all equal");
     const Eigen::Vector3d D = svd.singularValues();
     r.scale = (D.asDiagonal() * S).trace() / sigma2;
     if (!(r.scale > 0) || !std::isfinite(r.scale))
@@ -89,9 +93,12 @@ Status AlignPositions(AlignmentMethod method, const std::vector<Eigen::Vector3d>
     case AlignmentMethod::kNone:
       *out = Similarity3();
       return Status::Ok();
-    case AlignmentMethod::kSe3: return UmeyamaAlignment(p_gt, p_est, true, false, out);
-    case AlignmentMethod::kSim3: return UmeyamaAlignment(p_gt, p_est, false, false, out);
-    case AlignmentMethod::kPosYaw: return UmeyamaAlignment(p_gt, p_est, true, true, out);
+    case AlignmentMethod::kSe3:
+      return UmeyamaAlignment(p_gt, p_est, true, false, out);
+    case AlignmentMethod::kSim3:
+      return UmeyamaAlignment(p_gt, p_est, false, false, out);
+    case AlignmentMethod::kPosYaw:
+      return UmeyamaAlignment(p_gt, p_est, true, true, out);
   }
   return Status::Error("alignment: unknown method");
 }

@@ -11,10 +11,9 @@
 //  * kNone:   identity.
 // The aligned estimate is T_world_cam' = [R t] * T_world_cam with its
 // translation scaled: p' = s R p + t, R_world_cam' = R R_world_cam.
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/geometry.h"
 #include "core/status.h"

@@ -1,9 +1,9 @@
 #include "core/eval/association.h"
 
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <tuple>
-
-#include <glog/logging.h>
 
 namespace evtrack {
 
@@ -59,7 +59,8 @@ std::vector<PoseMatch> AssociateUnique(const Trajectory& est, const Trajectory& 
 // argmin over |stamps - t|.
 size_t NearestIndex(const Trajectory& traj, int64_t t) {
   const auto& p = traj.poses();
-  auto it = std::lower_bound(p.begin(), p.end(), t, [](const StampedPose& a, int64_t v) { return a.t_ns < v; });
+  auto it =
+      std::lower_bound(p.begin(), p.end(), t, [](const StampedPose& a, int64_t v) { return a.t_ns < v; });
   if (it == p.end()) return p.size() - 1;
   const size_t hi = static_cast<size_t>(it - p.begin());
   if (hi == 0) return 0;

@@ -68,7 +68,8 @@ Status EvaluateTrajectory(const Trajectory& gt, const Trajectory& est, const Tra
     std::snprintf(buf, sizeof(buf),
                   "only %zu pose(s) of the estimate (%zu poses) match the ground truth (%zu poses) within "
                   "max-dt %.6g s (%s association); at least %zu are needed",
-                  r.matched_poses, est.size(), gt.size(), o.max_dt_s, AssociationRuleName(o.assoc), o.min_matched);
+                  r.matched_poses, est.size(), gt.size(), o.max_dt_s, AssociationRuleName(o.assoc),
+                  o.min_matched);
     return Status::Error(buf);
   }
   std::vector<Eigen::Vector3d> p_gt, p_est;
@@ -106,8 +107,7 @@ Status EvaluateTrajectory(const Trajectory& gt, const Trajectory& est, const Tra
   double delta;
   if (o.rpe_delta_m > 0) {
     delta = o.rpe_delta_m;
-    for (size_t i = 1; i < r.matched_poses; ++i)
-      acc[i] = acc[i - 1] + (p_gt[i] - p_gt[i - 1]).norm();
+    for (size_t i = 1; i < r.matched_poses; ++i) acc[i] = acc[i - 1] + (p_gt[i] - p_gt[i - 1]).norm();
   } else {
     delta = o.rpe_delta_s;
     const int64_t t0 = gt[r.matches[0].gt_index].t_ns;

@@ -142,7 +142,8 @@ Status EnsureBuiltinSequence(const std::string& name, double duration_s, int64_t
         // Another process (without the lock, e.g. on a filesystem without
         // flock) may have won the race: fine if its folder is complete.
         if (!IsSequenceFolder(*folder))
-          s = Status::Error(*folder + ": cannot move the generated sequence into place (" + std::strerror(errno) + ")");
+          s = Status::Error(*folder + ": cannot move the generated sequence into place (" +
+                            std::strerror(errno) + ")");
         RemoveTree(tmp);
       } else if (!s.ok()) {
         RemoveTree(tmp);

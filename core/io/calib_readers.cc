@@ -1,9 +1,8 @@
 #include "core/io/calib_readers.h"
 
+#include <Eigen/SVD>
 #include <cmath>
 #include <fstream>
-
-#include <Eigen/SVD>
 
 #include "core/io/project_calib.h"
 
@@ -53,7 +52,8 @@ Status ReadTransform(const YAML::Node& node, const std::string& where, SE3* T) {
   std::vector<double> v;
   EVTRACK_RETURN_IF_ERROR(ReadNumbers(node, where, &v));
   if (v.size() != 12 && v.size() != 16)
-    return Status::Error(where + ": expected a 3x4 or 4x4 transform, got " + std::to_string(v.size()) + " numbers");
+    return Status::Error(where + ": expected a 3x4 or 4x4 transform, got " + std::to_string(v.size()) +
+                         " numbers");
   Eigen::Matrix3d R;
   Eigen::Vector3d t;
   for (int r = 0; r < 3; ++r) {
@@ -100,7 +100,8 @@ Status SetDistortion(const std::string& model, const std::vector<double>& coeffs
     return Status::Ok();
   }
   if (cam->distortion == DistortionModel::kRadTan && coeffs.size() != 4 && coeffs.size() != 5)
-    return Status::Error(where + ": radtan/plumb_bob needs 4 or 5 coefficients, got " + std::to_string(coeffs.size()));
+    return Status::Error(where + ": radtan/plumb_bob needs 4 or 5 coefficients, got " +
+                         std::to_string(coeffs.size()));
   if (cam->distortion == DistortionModel::kEquidistant && coeffs.size() != 4)
     return Status::Error(where + ": equidistant needs 4 coefficients, got " + std::to_string(coeffs.size()));
   bool all_zero = true;
@@ -133,7 +134,8 @@ Status NearestRotation(const Eigen::Matrix3d& M, const std::string& where, Eigen
 
 }  // namespace
 
-Status ReadYamlMatrix(const YAML::Node& node, const std::string& where, int rows, int cols, Eigen::MatrixXd* m) {
+Status ReadYamlMatrix(const YAML::Node& node, const std::string& where, int rows, int cols,
+                      Eigen::MatrixXd* m) {
   std::vector<double> v;
   EVTRACK_RETURN_IF_ERROR(ReadNumbers(node, where, &v));
   if (static_cast<int>(v.size()) != rows * cols)
@@ -161,16 +163,20 @@ Status ParseRosCameraYaml(const YAML::Node& node, const std::string& where, RosC
   if (node["distortion_model"]) EVTRACK_RETURN_IF_ERROR(Scalar(node, "distortion_model", where, &model));
   std::vector<double> d;
   if (node["distortion_coefficients"])
-    EVTRACK_RETURN_IF_ERROR(ReadNumbers(node["distortion_coefficients"], where + ": key 'distortion_coefficients'", &d));
+    EVTRACK_RETURN_IF_ERROR(
+        ReadNumbers(node["distortion_coefficients"], where + ": key 'distortion_coefficients'", &d));
   EVTRACK_RETURN_IF_ERROR(SetDistortion(model, d, where + ": key 'distortion_model'", &cam));
   if (!node["rectification_matrix"]) return Status::Error(where + ": key 'rectification_matrix' is missing");
-  EVTRACK_RETURN_IF_ERROR(ReadYamlMatrix(node["rectification_matrix"], where + ": key 'rectification_matrix'", 3, 3, &R));
+  EVTRACK_RETURN_IF_ERROR(
+      ReadYamlMatrix(node["rectification_matrix"], where + ": key 'rectification_matrix'", 3, 3, &R));
   if (!node["projection_matrix"]) return Status::Error(where + ": key 'projection_matrix' is missing");
-  EVTRACK_RETURN_IF_ERROR(ReadYamlMatrix(node["projection_matrix"], where + ": key 'projection_matrix'", 3, 4, &P));
+  EVTRACK_RETURN_IF_ERROR(
+      ReadYamlMatrix(node["projection_matrix"], where + ": key 'projection_matrix'", 3, 4, &P));
   out->R = R;
   out->P = P;
   if (node["T_right_left"]) {
-    EVTRACK_RETURN_IF_ERROR(ReadTransform(node["T_right_left"], where + ": key 'T_right_left'", &out->T_right_left));
+    EVTRACK_RETURN_IF_ERROR(
+        ReadTransform(node["T_right_left"], where + ": key 'T_right_left'", &out->T_right_left));
     out->has_T_right_left = true;
   }
   const Status s = cam.Check();
@@ -193,7 +199,8 @@ Status RigFromRosCameras(const RosCameraCalib& l, const RosCameraCalib& r, const
   out.rectified.fy = l.P(1, 1);
   out.rectified.cx = l.P(0, 2);
   out.rectified.cy = l.P(1, 2);
-  if (!(r.P(0, 0) > 0)) return Status::Error(where + ": right projection matrix has no positive focal length");
+  if (!(r.P(0, 0) > 0))
+    return Status::Error(where + ": right projection matrix has no positive focal length");
   out.baseline_m = -r.P(0, 3) / r.P(0, 0);
   if (l.has_T_right_left) {
     out.T_right_left = l.T_right_left;
@@ -223,9 +230,12 @@ Status ReadEsvoCalib(const std::string& left_yaml, const std::string& right_yaml
 }
 
 namespace {
-Status ParseKalibrCam(const YAML::Node& n, const std::string& path, const std::string& cam_key, PinholeCamera* cam, bool* has_rect,
-                      Eigen::Matrix3d* R, Eigen::Matrix<double, 3, 4>* P) {
-  auto K = [&](const std::string& key) { return path + ": key '" + cam_key + (key.empty() ? "" : "." + key) + "'"; };
+Status ParseKalibrCam(const YAML::Node& n, const std::string& path, const std::string& cam_key,
+                      PinholeCamera* cam, bool* has_rect, Eigen::Matrix3d* R,
+                      Eigen::Matrix<double, 3, 4>* P) {
+  auto K = [&](const std::string& key) {
+    return path + ": key '" + cam_key + (key.empty() ? "" : "." + key) + "'";
+  };
   const std::string where = K("");
   if (!n || !n.IsMap()) return Status::Error(where + " is missing");
   std::vector<double> v;
@@ -244,7 +254,8 @@ Status ParseKalibrCam(const YAML::Node& n, const std::string& path, const std::s
   std::string model = "radtan";
   if (n["distortion_model"]) EVTRACK_RETURN_IF_ERROR(Scalar(n, "distortion_model", where, &model));
   std::vector<double> d;
-  if (n["distortion_coeffs"]) EVTRACK_RETURN_IF_ERROR(ReadNumbers(n["distortion_coeffs"], K("distortion_coeffs"), &d));
+  if (n["distortion_coeffs"])
+    EVTRACK_RETURN_IF_ERROR(ReadNumbers(n["distortion_coeffs"], K("distortion_coeffs"), &d));
   EVTRACK_RETURN_IF_ERROR(SetDistortion(model, d, K("distortion_model"), cam));
   *has_rect = n["rectification_matrix"] && n["projection_matrix"];
   if (*has_rect) {
@@ -268,7 +279,8 @@ Status ReadKalibrCamchain(const std::string& path, StereoRig* rig) {
   EVTRACK_RETURN_IF_ERROR(ParseKalibrCam(root["cam0"], path, "cam0", &l.camera, &lrect, &l.R, &l.P));
   EVTRACK_RETURN_IF_ERROR(ParseKalibrCam(root["cam1"], path, "cam1", &r.camera, &rrect, &r.R, &r.P));
   if (!root["cam1"]["T_cn_cnm1"]) return Status::Error(path + ": key 'cam1.T_cn_cnm1' is missing");
-  EVTRACK_RETURN_IF_ERROR(ReadTransform(root["cam1"]["T_cn_cnm1"], path + ": key 'cam1.T_cn_cnm1'", &l.T_right_left));
+  EVTRACK_RETURN_IF_ERROR(
+      ReadTransform(root["cam1"]["T_cn_cnm1"], path + ": key 'cam1.T_cn_cnm1'", &l.T_right_left));
   l.has_T_right_left = true;
   if (lrect && rrect) return RigFromRosCameras(l, r, path, rig);
   StereoRig out;
@@ -325,7 +337,8 @@ Status ReadDsecCamToCam(const std::string& path, StereoRig* rig) {
     EVTRACK_RETURN_IF_ERROR(ReadTransform(ext[key], path + ": key 'extrinsics." + key + "'", T));
   }
   Eigen::MatrixXd R0, R3;
-  if (!ext["R_rect0"] || !ext["R_rect3"]) return Status::Error(path + ": keys 'extrinsics.R_rect0/R_rect3' are missing");
+  if (!ext["R_rect0"] || !ext["R_rect3"])
+    return Status::Error(path + ": keys 'extrinsics.R_rect0/R_rect3' are missing");
   EVTRACK_RETURN_IF_ERROR(ReadYamlMatrix(ext["R_rect0"], path + ": key 'extrinsics.R_rect0'", 3, 3, &R0));
   EVTRACK_RETURN_IF_ERROR(ReadYamlMatrix(ext["R_rect3"], path + ": key 'extrinsics.R_rect3'", 3, 3, &R3));
   out.T_right_left = T32 * T21 * T10;
@@ -345,13 +358,18 @@ Status ReadCalibrationFile(const std::string& path, const std::string& format_in
   if (format.empty()) {
     YAML::Node root;
     EVTRACK_RETURN_IF_ERROR(LoadYamlFile(path, &root));
-    if (root["cam0"] && root["cam1"]) format = "kalibr";
-    else if (root["intrinsics"] && root["extrinsics"]) format = "dsec";
-    else if (root["camera_matrix"]) format = "esvo";
-    else if (root["cameras"]) format = "evtrack";
+    if (root["cam0"] && root["cam1"])
+      format = "kalibr";
+    else if (root["intrinsics"] && root["extrinsics"])
+      format = "dsec";
+    else if (root["camera_matrix"])
+      format = "esvo";
+    else if (root["cameras"])
+      format = "evtrack";
     else
-      return Status::Error(path + ": unrecognised calibration file (expected an ESVO camera YAML, a Kalibr "
-                                  "camchain, a DSEC cam_to_cam.yaml or the project's calib.yaml)");
+      return Status::Error(path +
+                           ": unrecognised calibration file (expected an ESVO camera YAML, a Kalibr "
+                           "camchain, a DSEC cam_to_cam.yaml or the project's calib.yaml)");
   }
   if (format == "kalibr") return ReadKalibrCamchain(path, rig);
   if (format == "dsec") return ReadDsecCamToCam(path, rig);
@@ -365,7 +383,8 @@ Status ReadCalibrationFile(const std::string& path, const std::string& format_in
   if (format == "esvo") {
     const std::string right = ReplaceLast(path, "left", "right");
     if (right == path)
-      return Status::Error(path + ": an ESVO calibration needs left and right files; the path must contain 'left'");
+      return Status::Error(path +
+                           ": an ESVO calibration needs left and right files; the path must contain 'left'");
     return ReadEsvoCalib(path, right, rig);
   }
   return Status::Error(path + ": unknown calibration format '" + format + "' (esvo, kalibr, dsec, evtrack)");

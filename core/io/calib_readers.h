@@ -24,9 +24,9 @@
 // Matrices may be written as {rows, cols, data}, a flat list or a list of rows.
 // Errors name the file and the key. Unknown keys are tolerated (these are
 // other projects' files).
-#include <string>
-
 #include <yaml-cpp/yaml.h>
+
+#include <string>
 
 #include "core/camera.h"
 #include "core/status.h"
@@ -59,6 +59,7 @@ Status ReadDsecCamToCam(const std::string& path, StereoRig* rig);
 Status ReadCalibrationFile(const std::string& path, const std::string& format, StereoRig* rig);
 
 // Matrix helper shared with the dataset configs.
-Status ReadYamlMatrix(const YAML::Node& node, const std::string& where, int rows, int cols, Eigen::MatrixXd* m);
+Status ReadYamlMatrix(const YAML::Node& node, const std::string& where, int rows, int cols,
+                      Eigen::MatrixXd* m);
 
 }  // namespace evtrack

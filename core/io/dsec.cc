@@ -1,11 +1,10 @@
 #include "core/io/dsec.h"
 
+#include <hdf5.h>
 #include <sys/stat.h>
 
 #include <cstdlib>
 #include <mutex>
-
-#include <hdf5.h>
 
 #include "core/io/calib_readers.h"
 #include "core/io/h5_events.h"
@@ -53,8 +52,8 @@ class CheckedEventSource : public EventSource {
       if (x[i] >= width_ || y[i] >= height_) {
         const std::string msg = inner_->path() + ": events/x,y index " + std::to_string(delivered_ + i - n0) +
                                 ": (x " + std::to_string(x[i]) + ", y " + std::to_string(y[i]) +
-                                ") is outside the " + std::to_string(width_) + " x " + std::to_string(height_) +
-                                " sensor";
+                                ") is outside the " + std::to_string(width_) + " x " +
+                                std::to_string(height_) + " sensor";
         out->Truncate(n0);
         return Status::Error(msg);
       }
@@ -136,7 +135,8 @@ bool IsDsecFile(const std::string& path) {
          !H5FileHasDataset(path, "davis/left/events");
 }
 
-Status OpenDsecSequence(const std::string& path, const DatasetConfig& config, std::unique_ptr<Sequence>* out) {
+Status OpenDsecSequence(const std::string& path, const DatasetConfig& config,
+                        std::unique_ptr<Sequence>* out) {
   EnsureBloscPlugin();
   std::unique_ptr<DsecSequence> seq(new DsecSequence());
   seq->path_ = path;

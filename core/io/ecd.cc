@@ -124,24 +124,26 @@ class LineReader {
 };
 
 // Parses one event line; *skip = true for blank / comment lines.
-Status ParseEventLine(const char* b, const char* e, const std::string& where, int width, int height, Event* ev,
-                      bool* skip) {
+Status ParseEventLine(const char* b, const char* e, const std::string& where, int width, int height,
+                      Event* ev, bool* skip) {
   const char* fb[16];
   const char* fe[16];
   const int n = SplitFields(b, e, fb, fe, 15);
   *skip = n == 0 || *fb[0] == '#';
   if (*skip) return Status::Ok();
   if (n != 4)
-    return Status::Error(where + "expected 4 fields 't x y p', got " + (n > 15 ? std::string("more than 15") : std::to_string(n)));
+    return Status::Error(where + "expected 4 fields 't x y p', got " +
+                         (n > 15 ? std::string("more than 15") : std::to_string(n)));
   if (!ParseSecToNsFast(fb[0], fe[0], &ev->t_ns))
     return Status::Error(where + "bad timestamp '" + std::string(fb[0], fe[0]) + "'");
   uint32_t x, y, p;
   if (!ParseUInt(fb[1], fe[1], &x) || !ParseUInt(fb[2], fe[2], &y))
-    return Status::Error(where + "x and y must be non-negative integers, got '" + std::string(fb[1], fe[1]) + "' '" +
-                         std::string(fb[2], fe[2]) + "'");
+    return Status::Error(where + "x and y must be non-negative integers, got '" + std::string(fb[1], fe[1]) +
+                         "' '" + std::string(fb[2], fe[2]) + "'");
   if (static_cast<int64_t>(x) >= width || static_cast<int64_t>(y) >= height)
     return Status::Error(where + "event at (x " + std::to_string(x) + ", y " + std::to_string(y) +
-                         ") is outside the " + std::to_string(width) + " x " + std::to_string(height) + " sensor");
+                         ") is outside the " + std::to_string(width) + " x " + std::to_string(height) +
+                         " sensor");
   if (!ParseUInt(fb[3], fe[3], &p) || p > 1)
     return Status::Error(where + "polarity must be 0 or 1, got '" + std::string(fb[3], fe[3]) + "'");
   ev->x = static_cast<uint16_t>(x);
@@ -167,7 +169,8 @@ class EcdEventSource : public EventSource {
       Event ev;
       bool skip;
       Status s = ParseEventLine(b, e, "", width_, height_, &ev, &skip);
-      if (!s.ok()) return Status::Error(lines_.path() + ":" + std::to_string(lines_.line()) + ": " + s.message());
+      if (!s.ok())
+        return Status::Error(lines_.path() + ":" + std::to_string(lines_.line()) + ": " + s.message());
       if (skip) continue;
       if (ev.t_ns < last_t_)
         return Status::Error(lines_.path() + ":" + std::to_string(lines_.line()) + ": timestamp " +
@@ -282,8 +285,10 @@ bool ParseSecToNsFast(const char* b, const char* e, int64_t* t_ns) {
   if (p < e && *p == '.') {
     ++p;
     while (p < e && *p >= '0' && *p <= '9') {
-      if (fd < 9) frac = frac * 10 + (*p - '0');
-      else if (fd == 9) round_up = *p >= '5';
+      if (fd < 9)
+        frac = frac * 10 + (*p - '0');
+      else if (fd == 9)
+        round_up = *p >= '5';
       ++fd;
       ++p;
     }
@@ -317,7 +322,8 @@ Status ReadEcdCalib(const std::string& path, int width, int height, PinholeCamer
       v.push_back(d);
     }
     if (v.size() != 9 && v.size() != 4)
-      return Status::Error(path + ":" + std::to_string(line_no) + ": expected 9 numbers 'fx fy cx cy k1 k2 p1 p2 k3', got " +
+      return Status::Error(path + ":" + std::to_string(line_no) +
+                           ": expected 9 numbers 'fx fy cx cy k1 k2 p1 p2 k3', got " +
                            std::to_string(v.size()));
     PinholeCamera c;
     c.width = width;
@@ -338,7 +344,8 @@ Status ReadEcdCalib(const std::string& path, int width, int height, PinholeCamer
   return Status::Error(path + ": no calibration line");
 }
 
-Status OpenEcdEventSource(const std::string& events_txt, int width, int height, std::unique_ptr<EventSource>* out) {
+Status OpenEcdEventSource(const std::string& events_txt, int width, int height,
+                          std::unique_ptr<EventSource>* out) {
   std::unique_ptr<EcdEventSource> src(new EcdEventSource(width, height));
   EVTRACK_RETURN_IF_ERROR(src->Open(events_txt));
   *out = std::move(src);
@@ -372,9 +379,10 @@ Status OpenEcdSequence(const std::string& dir, const DatasetConfig& config, std:
   }
   seq->rig_.has_right = false;
   bool empty = true;
-  EVTRACK_RETURN_IF_ERROR(
-      EventTimeRange(seq->events_, seq->rig_.left.width, seq->rig_.left.height, &seq->t0_, &seq->t1_, &empty));
-  const std::string gt = !config.groundtruth_file.empty() ? config.groundtruth_file : Join(dir, "groundtruth.txt");
+  EVTRACK_RETURN_IF_ERROR(EventTimeRange(seq->events_, seq->rig_.left.width, seq->rig_.left.height, &seq->t0_,
+                                         &seq->t1_, &empty));
+  const std::string gt =
+      !config.groundtruth_file.empty() ? config.groundtruth_file : Join(dir, "groundtruth.txt");
   if (IsFile(gt)) {
     EVTRACK_RETURN_IF_ERROR(ReadTum(gt, &seq->gt_));
     ApplyGroundtruthConfig(config, &seq->gt_);

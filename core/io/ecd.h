@@ -22,7 +22,8 @@ namespace evtrack {
 bool IsEcdFolder(const std::string& path);
 Status ReadEcdCalib(const std::string& path, int width, int height, PinholeCamera* cam);
 // Streams events.txt (time-sorted; a decreasing stamp is an error).
-Status OpenEcdEventSource(const std::string& events_txt, int width, int height, std::unique_ptr<EventSource>* out);
+Status OpenEcdEventSource(const std::string& events_txt, int width, int height,
+                          std::unique_ptr<EventSource>* out);
 Status OpenEcdSequence(const std::string& dir, const DatasetConfig& config, std::unique_ptr<Sequence>* out);
 void RegisterEcdFormat();
 

@@ -43,7 +43,8 @@ class FolderSequence : public Sequence {
   int64_t t_begin_ns() const override { return t_begin_; }
   int64_t t_end_ns() const override { return t_end_; }
   Status OpenEvents(CameraSide side, std::unique_ptr<EventSource>* out) const override {
-    if (side == CameraSide::kRight && !rig_.has_right) return Status::Error(dir_ + ": monocular sequence, no right events");
+    if (side == CameraSide::kRight && !rig_.has_right)
+      return Status::Error(dir_ + ": monocular sequence, no right events");
     std::unique_ptr<H5EventReader> r;
     EVTRACK_RETURN_IF_ERROR(
         H5EventReader::Open(dir_ + (side == CameraSide::kLeft ? "/events/left.h5" : "/events/right.h5"), &r));
@@ -93,7 +94,8 @@ Status MakeDirs(const std::string& dir) {
   return Status::Ok();
 }
 
-Status SequenceFolderWriter::Open(const std::string& dir, const StereoRig& rig, int64_t t_begin_ns, bool with_depth) {
+Status SequenceFolderWriter::Open(const std::string& dir, const StereoRig& rig, int64_t t_begin_ns,
+                                  bool with_depth) {
   dir_ = dir;
   rig_ = rig;
   t_begin_ns_ = t_begin_ns;
@@ -110,7 +112,8 @@ Status SequenceFolderWriter::Open(const std::string& dir, const StereoRig& rig, 
 }
 
 Status SequenceFolderWriter::AppendEvents(CameraSide side, const EventView& events) {
-  if (side == CameraSide::kRight && !rig_.has_right) return Status::Error(dir_ + ": monocular rig, no right camera");
+  if (side == CameraSide::kRight && !rig_.has_right)
+    return Status::Error(dir_ + ": monocular rig, no right camera");
   return (side == CameraSide::kLeft ? left_ : right_).Append(events);
 }
 
@@ -151,7 +154,8 @@ Status WriteSequenceFolder(const Sequence& src, const std::string& dir, int64_t 
   t0 = std::max(t0, src.t_begin_ns());
   const bool to_end = t1 >= src.t_end_ns();
   t1 = std::min(t1, src.t_end_ns());
-  if (t1 < t0) return Status::Error(src.path() + ": empty time slice [" + FormatSec9(t0) + ", " + FormatSec9(t1) + ")");
+  if (t1 < t0)
+    return Status::Error(src.path() + ": empty time slice [" + FormatSec9(t0) + ", " + FormatSec9(t1) + ")");
   SequenceFolderWriter w;
   EVTRACK_RETURN_IF_ERROR(w.Open(dir, src.rig(), t0, src.has_depth()));
   const int64_t step = kNsPerSec / 4;

@@ -14,11 +14,11 @@
 // A folder is recognised by its sequence.yaml. Writers write into `dir`
 // (created if missing); callers wanting atomicity write to a temporary folder
 // and rename it.
+#include <yaml-cpp/yaml.h>
+
 #include <cstdint>
 #include <memory>
 #include <string>
-
-#include <yaml-cpp/yaml.h>
 
 #include "core/io/h5_depth.h"
 #include "core/io/h5_events.h"
@@ -40,7 +40,8 @@ class SequenceFolderWriter {
   Status AppendDepth(int64_t t_ns, const float* depth_m);
   // Writes groundtruth.txt (skipped if empty), calib.yaml and sequence.yaml,
   // and closes the HDF5 files. `source` is stored under `source:`.
-  Status Finish(const std::string& name, int64_t t_end_ns, const Trajectory& groundtruth, const YAML::Node& source);
+  Status Finish(const std::string& name, int64_t t_end_ns, const Trajectory& groundtruth,
+                const YAML::Node& source);
   const EventCounts& counts(CameraSide side) const {
     return side == CameraSide::kLeft ? left_.counts() : right_.counts();
   }

@@ -25,7 +25,8 @@ Status H5DepthWriter::Open(const std::string& path, int width, int height) {
   H5Pset_deflate(dcpl.get(), 4);
   H5Pset_obj_track_times(dcpl.get(), false);
   depth_ = h5::Handle(
-      H5Dcreate2(file_.get(), "depth", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose);
+      H5Dcreate2(file_.get(), "depth", H5T_IEEE_F32LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+      H5Dclose);
   if (!depth_.valid()) return Status::Error(path + ": cannot create dataset 'depth'");
   open_ = true;
   return Status::Ok();
@@ -34,10 +35,12 @@ Status H5DepthWriter::Open(const std::string& path, int width, int height) {
 Status H5DepthWriter::Append(int64_t t_ns, const float* depth_m) {
   if (!open_) return Status::Error(path_ + ": depth writer is not open");
   if (!stamps_.empty() && t_ns <= stamps_.back())
-    return Status::Error(path_ + ": depth stamps must increase (frame " + std::to_string(stamps_.size()) + ")");
+    return Status::Error(path_ + ": depth stamps must increase (frame " + std::to_string(stamps_.size()) +
+                         ")");
   const hsize_t n = stamps_.size();
   const hsize_t new_dims[3] = {n + 1, hsize_t(height_), hsize_t(width_)};
-  if (H5Dset_extent(depth_.get(), new_dims) < 0) return Status::Error(path_ + ": cannot extend dataset 'depth'");
+  if (H5Dset_extent(depth_.get(), new_dims) < 0)
+    return Status::Error(path_ + ": cannot extend dataset 'depth'");
   h5::Handle fspace(H5Dget_space(depth_.get()), H5Sclose);
   const hsize_t start[3] = {n, 0, 0}, cnt[3] = {1, hsize_t(height_), hsize_t(width_)};
   H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, cnt, nullptr);
@@ -56,14 +59,16 @@ Status H5DepthWriter::Close() {
   H5Pset_obj_track_times(dcpl.get(), false);
   const hsize_t dims[1] = {stamps_.size()};
   h5::Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose);
-  h5::Handle d(H5Dcreate2(file_.get(), "t_ns", H5T_STD_I64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
-               H5Dclose);
-  if (!d.valid() ||
-      (!stamps_.empty() && H5Dwrite(d.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, stamps_.data()) < 0))
+  h5::Handle d(
+      H5Dcreate2(file_.get(), "t_ns", H5T_STD_I64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+      H5Dclose);
+  if (!d.valid() || (!stamps_.empty() &&
+                     H5Dwrite(d.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, stamps_.data()) < 0))
     s = Status::Error(path_ + ": cannot write dataset 't_ns'");
   d.Reset();
   depth_.Reset();
-  if (file_.valid() && H5Fclose(file_.get()) < 0 && s.ok()) s = Status::Error(path_ + ": cannot close (disk full?)");
+  if (file_.valid() && H5Fclose(file_.get()) < 0 && s.ok())
+    s = Status::Error(path_ + ": cannot close (disk full?)");
   file_ = h5::Handle();
   return s;
 }
@@ -79,12 +84,13 @@ Status H5DepthReader::Open(const std::string& path, std::unique_ptr<H5DepthReade
   EVTRACK_RETURN_IF_ERROR(h5::OpenDataset(r->file_.get(), path, "t_ns", &t));
   EVTRACK_RETURN_IF_ERROR(h5::CheckDataset(t.get(), path, "t_ns", false, 1, &tdims));
   if (tdims[0] != dims[0])
-    return Status::Error(path + ": dataset 't_ns' has " + std::to_string(tdims[0]) + " stamps but 'depth' has " +
-                         std::to_string(dims[0]) + " frames");
+    return Status::Error(path + ": dataset 't_ns' has " + std::to_string(tdims[0]) +
+                         " stamps but 'depth' has " + std::to_string(dims[0]) + " frames");
   r->height_ = static_cast<int>(dims[1]);
   r->width_ = static_cast<int>(dims[2]);
   r->stamps_.resize(tdims[0]);
-  EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(t.get(), H5T_NATIVE_INT64, 0, tdims[0], r->stamps_.data(), path, "t_ns"));
+  EVTRACK_RETURN_IF_ERROR(
+      h5::ReadRange1D(t.get(), H5T_NATIVE_INT64, 0, tdims[0], r->stamps_.data(), path, "t_ns"));
   for (size_t i = 1; i < r->stamps_.size(); ++i)
     if (r->stamps_[i] <= r->stamps_[i - 1])
       return Status::Error(path + ": dataset 't_ns' is not increasing at element " + std::to_string(i));

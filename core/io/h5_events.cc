@@ -63,16 +63,16 @@ Status CheckDataset(Id ds, const std::string& file_name, const std::string& name
   Handle space(H5Dget_space(ds), H5Sclose);
   const int r = H5Sget_simple_extent_ndims(space.get());
   if (r != rank)
-    return Status::Error(file_name + ": dataset '" + name + "' has rank " + std::to_string(r) + ", expected " +
-                         std::to_string(rank));
+    return Status::Error(file_name + ": dataset '" + name + "' has rank " + std::to_string(r) +
+                         ", expected " + std::to_string(rank));
   std::vector<hsize_t> d(std::max(r, 0), 0);
   if (r > 0) H5Sget_simple_extent_dims(space.get(), d.data(), nullptr);
   dims->assign(d.begin(), d.end());
   return Status::Ok();
 }
 
-Status ReadRange1D(Id ds, Id mem_type, uint64_t begin, uint64_t count, void* buf, const std::string& file_name,
-                   const std::string& name) {
+Status ReadRange1D(Id ds, Id mem_type, uint64_t begin, uint64_t count, void* buf,
+                   const std::string& file_name, const std::string& name) {
   if (count == 0) return Status::Ok();
   Handle fspace(H5Dget_space(ds), H5Sclose);
   const hsize_t start[1] = {begin}, cnt[1] = {count};
@@ -80,7 +80,8 @@ Status ReadRange1D(Id ds, Id mem_type, uint64_t begin, uint64_t count, void* buf
     return Status::Error(file_name + ": dataset '" + name + "': bad range " + std::to_string(begin));
   Handle mspace(H5Screate_simple(1, cnt, nullptr), H5Sclose);
   if (H5Dread(ds, mem_type, mspace.get(), fspace.get(), H5P_DEFAULT, buf) < 0)
-    return Status::Error(file_name + ": cannot read dataset '" + name + "' at element " + std::to_string(begin) +
+    return Status::Error(file_name + ": cannot read dataset '" + name + "' at element " +
+                         std::to_string(begin) +
                          " (file truncated or damaged, or a compression filter is missing)");
   return Status::Ok();
 }
@@ -92,8 +93,8 @@ namespace {
 constexpr hsize_t kChunk = 65536;
 constexpr size_t kWriteBuffer = 1 << 18;
 
-Status CreateExtendible(hid_t parent, const std::string& file, const char* name, hid_t file_type, bool shuffle,
-                        h5::Handle* out) {
+Status CreateExtendible(hid_t parent, const std::string& file, const char* name, hid_t file_type,
+                        bool shuffle, h5::Handle* out) {
   const hsize_t dims[1] = {0}, maxdims[1] = {H5S_UNLIMITED}, chunk[1] = {kChunk};
   h5::Handle space(H5Screate_simple(1, dims, maxdims), H5Sclose);
   h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
@@ -107,8 +108,8 @@ Status CreateExtendible(hid_t parent, const std::string& file, const char* name,
   return Status::Ok();
 }
 
-Status AppendRange(hid_t ds, hid_t mem_type, hsize_t old_n, hsize_t count, const void* buf, const std::string& file,
-                   const char* name) {
+Status AppendRange(hid_t ds, hid_t mem_type, hsize_t old_n, hsize_t count, const void* buf,
+                   const std::string& file, const char* name) {
   if (count == 0) return Status::Ok();
   const hsize_t new_dims[1] = {old_n + count};
   if (H5Dset_extent(ds, new_dims) < 0) return Status::Error(file + ": cannot extend dataset '" + name + "'");
@@ -160,8 +161,9 @@ Status H5EventWriter::Append(const EventView& ev) {
     if (t_us < 0 || t_us > static_cast<int64_t>(std::numeric_limits<uint32_t>::max()))
       return Status::Error(path_ + ": event time " + std::to_string(ev.t_ns[i]) +
                            " ns is outside [t_offset, t_offset + 2^32 us)");
-    if (t_us < last_t_us_) return Status::Error(path_ + ": events are not time-sorted at event " +
-                                                std::to_string(n_ + bt_.size()));
+    if (t_us < last_t_us_)
+      return Status::Error(path_ + ": events are not time-sorted at event " +
+                           std::to_string(n_ + bt_.size()));
     last_t_us_ = t_us;
     const uint64_t idx = n_ + bt_.size();
     while (static_cast<int64_t>(ms_to_idx_.size()) * 1000 <= t_us) ms_to_idx_.push_back(idx);
@@ -169,7 +171,10 @@ Status H5EventWriter::Append(const EventView& ev) {
     by_.push_back(ev.y[i]);
     bt_.push_back(static_cast<uint32_t>(t_us));
     bp_.push_back(ev.polarity[i] ? 1 : 0);
-    if (ev.polarity[i]) ++counts_.positive; else ++counts_.negative;
+    if (ev.polarity[i])
+      ++counts_.positive;
+    else
+      ++counts_.negative;
     ++counts_.total;
     if (bt_.size() >= kWriteBuffer) EVTRACK_RETURN_IF_ERROR(Flush());
   }
@@ -205,20 +210,23 @@ Status H5EventWriter::Close() {
     h5::Handle d(H5Dcreate2(file_.get(), "ms_to_idx", H5T_STD_U64LE, space.get(), H5P_DEFAULT, dcpl.get(),
                             H5P_DEFAULT),
                  H5Dclose);
-    if (!d.valid() || H5Dwrite(d.get(), H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, ms_to_idx_.data()) < 0)
+    if (!d.valid() ||
+        H5Dwrite(d.get(), H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, ms_to_idx_.data()) < 0)
       s = Status::Error(path_ + ": cannot write dataset 'ms_to_idx'");
     h5::Handle scalar(H5Screate(H5S_SCALAR), H5Sclose);
     h5::Handle o(H5Dcreate2(file_.get(), "t_offset", H5T_STD_I64LE, scalar.get(), H5P_DEFAULT, dcpl.get(),
                             H5P_DEFAULT),
                  H5Dclose);
-    if (s.ok() && (!o.valid() || H5Dwrite(o.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &t_offset_us_) < 0))
+    if (s.ok() &&
+        (!o.valid() || H5Dwrite(o.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &t_offset_us_) < 0))
       s = Status::Error(path_ + ": cannot write dataset 't_offset'");
   }
   dx_.Reset();
   dy_.Reset();
   dt_.Reset();
   dp_.Reset();
-  if (file_.valid() && H5Fclose(file_.get()) < 0 && s.ok()) s = Status::Error(path_ + ": cannot close (disk full?)");
+  if (file_.valid() && H5Fclose(file_.get()) < 0 && s.ok())
+    s = Status::Error(path_ + ": cannot close (disk full?)");
   file_ = h5::Handle();
   return s;
 }
@@ -315,10 +323,14 @@ Status H5EventReader::LowerBound(int64_t t_rel, uint64_t* idx) {
     const uint64_t mid = lo + (hi - lo) / 2;
     int64_t t = 0;
     EVTRACK_RETURN_IF_ERROR(ReadT(mid, &t));
-    if (t < t_rel) lo = mid + 1; else hi = mid;
+    if (t < t_rel)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   tbuf_.resize(hi - lo);
-  EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(dt_.get(), H5T_NATIVE_INT64, lo, hi - lo, tbuf_.data(), path_, "events/t"));
+  EVTRACK_RETURN_IF_ERROR(
+      h5::ReadRange1D(dt_.get(), H5T_NATIVE_INT64, lo, hi - lo, tbuf_.data(), path_, "events/t"));
   *idx = lo + (std::lower_bound(tbuf_.begin(), tbuf_.end(), t_rel) - tbuf_.begin());
   return Status::Ok();
 }
@@ -350,14 +362,19 @@ Status H5EventReader::ReadIndexRange(uint64_t begin, uint64_t end, EventStream* 
     ybuf_.resize(k);
     tbuf_.resize(k);
     pbuf_.resize(k);
-    EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(dx_.get(), H5T_NATIVE_UINT16, b, k, xbuf_.data(), path_, "events/x"));
-    EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(dy_.get(), H5T_NATIVE_UINT16, b, k, ybuf_.data(), path_, "events/y"));
-    EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(dt_.get(), H5T_NATIVE_INT64, b, k, tbuf_.data(), path_, "events/t"));
-    EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(dp_.get(), H5T_NATIVE_UINT8, b, k, pbuf_.data(), path_, "events/p"));
+    EVTRACK_RETURN_IF_ERROR(
+        h5::ReadRange1D(dx_.get(), H5T_NATIVE_UINT16, b, k, xbuf_.data(), path_, "events/x"));
+    EVTRACK_RETURN_IF_ERROR(
+        h5::ReadRange1D(dy_.get(), H5T_NATIVE_UINT16, b, k, ybuf_.data(), path_, "events/y"));
+    EVTRACK_RETURN_IF_ERROR(
+        h5::ReadRange1D(dt_.get(), H5T_NATIVE_INT64, b, k, tbuf_.data(), path_, "events/t"));
+    EVTRACK_RETURN_IF_ERROR(
+        h5::ReadRange1D(dp_.get(), H5T_NATIVE_UINT8, b, k, pbuf_.data(), path_, "events/p"));
     for (uint64_t i = 0; i < k; ++i) {
       const int64_t t = tbuf_[i];
       if (t < prev)
-        return Status::Error(path_ + ": dataset 'events/t' is not time-sorted at element " + std::to_string(b + i));
+        return Status::Error(path_ + ": dataset 'events/t' is not time-sorted at element " +
+                             std::to_string(b + i));
       prev = t;
       out->Append(xbuf_[i], ybuf_[i], (t_offset_us_ + t) * 1000, pbuf_[i] ? 1 : 0);
     }
@@ -371,7 +388,8 @@ Status H5EventReader::CountPolarities(EventCounts* c) {
   for (uint64_t b = 0; b < n_; b += kBlock) {
     const uint64_t k = std::min(kBlock, n_ - b);
     pbuf_.resize(k);
-    EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(dp_.get(), H5T_NATIVE_UINT8, b, k, pbuf_.data(), path_, "events/p"));
+    EVTRACK_RETURN_IF_ERROR(
+        h5::ReadRange1D(dp_.get(), H5T_NATIVE_UINT8, b, k, pbuf_.data(), path_, "events/p"));
     for (uint8_t p : pbuf_) c->positive += p ? 1 : 0;
   }
   c->total = n_;

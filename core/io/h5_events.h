@@ -78,8 +78,8 @@ Status CheckDataset(Id ds, const std::string& file_name, const std::string& name
                     std::vector<uint64_t>* dims);
 // Reads elements [begin, begin + count) of a 1-D dataset into buf (converted
 // to mem_type).
-Status ReadRange1D(Id ds, Id mem_type, uint64_t begin, uint64_t count, void* buf, const std::string& file_name,
-                   const std::string& name);
+Status ReadRange1D(Id ds, Id mem_type, uint64_t begin, uint64_t count, void* buf,
+                   const std::string& file_name, const std::string& name);
 }  // namespace h5
 
 // Streaming writer: Append in time order, then Close (which writes ms_to_idx).

@@ -1,11 +1,10 @@
 #include "core/io/mvsec.h"
 
+#include <hdf5.h>
 #include <sys/stat.h>
 
 #include <cmath>
 #include <cstring>
-
-#include <hdf5.h>
 
 #include "core/io/h5_events.h"
 #include "core/io/tum.h"
@@ -41,8 +40,8 @@ Status ReadRows(hid_t ds, hsize_t r0, hsize_t n, const std::vector<uint64_t>& di
   return Status::Ok();
 }
 
-Status OpenFloatDataset(hid_t file, const std::string& path, const std::string& name, int rank, h5::Handle* ds,
-                        std::vector<uint64_t>* dims) {
+Status OpenFloatDataset(hid_t file, const std::string& path, const std::string& name, int rank,
+                        h5::Handle* ds, std::vector<uint64_t>* dims) {
   EVTRACK_RETURN_IF_ERROR(h5::OpenDataset(file, path, name, ds));
   return h5::CheckDataset(ds->get(), path, name, /*want_float=*/true, rank, dims);
 }
@@ -100,8 +99,8 @@ class MvsecEventSource : public EventSource {
         if (!(r[0] >= 0 && r[0] < width_ && r[1] >= 0 && r[1] < height_) || r[0] != std::floor(r[0]) ||
             r[1] != std::floor(r[1]))
           return Status::Error(Where(buf_row0_ + buf_pos_) + "pixel (" + std::to_string(r[0]) + ", " +
-                               std::to_string(r[1]) + ") is not an integer pixel of the " + std::to_string(width_) +
-                               " x " + std::to_string(height_) + " sensor");
+                               std::to_string(r[1]) + ") is not an integer pixel of the " +
+                               std::to_string(width_) + " x " + std::to_string(height_) + " sensor");
         if (r[3] != 1.0 && r[3] != -1.0 && r[3] != 0.0)
           return Status::Error(Where(buf_row0_ + buf_pos_) + "polarity " + std::to_string(r[3]) +
                                " (expected +1 or -1)");
@@ -144,7 +143,8 @@ class MvsecDepth : public DepthSource {
     EVTRACK_RETURN_IF_ERROR(ReadRows(ts.get(), 0, tdims[0], tdims, t.data(), path, kStamps));
     for (size_t i = 0; i < t.size(); ++i) {
       if (!std::isfinite(t[i]))
-        return Status::Error(path + ": '" + std::string(kStamps) + "' row " + std::to_string(i) + " is not finite");
+        return Status::Error(path + ": '" + std::string(kStamps) + "' row " + std::to_string(i) +
+                             " is not finite");
       d->stamps_.push_back(SecToNs(t[i]));
     }
     *out = std::move(d);
@@ -153,7 +153,8 @@ class MvsecDepth : public DepthSource {
   size_t size() const override { return stamps_.size(); }
   int64_t t_ns(size_t i) const override { return stamps_[i]; }
   Status Read(size_t i, std::vector<float>* depth_m) override {
-    if (i >= stamps_.size()) return Status::Error(path_ + ": depth frame " + std::to_string(i) + " out of range");
+    if (i >= stamps_.size())
+      return Status::Error(path_ + ": depth frame " + std::to_string(i) + " out of range");
     std::vector<double> buf(dims_[1] * dims_[2]);
     EVTRACK_RETURN_IF_ERROR(ReadRows(ds_.get(), i, 1, dims_, buf.data(), path_, kImages));
     depth_m->resize(buf.size());
@@ -196,8 +197,8 @@ class MvsecSequence : public Sequence {
     if (side == CameraSide::kRight && !has_right_)
       return Status::Error(path_ + ": dataset 'davis/right/events' is missing: this sequence is monocular");
     std::unique_ptr<MvsecEventSource> s;
-    EVTRACK_RETURN_IF_ERROR(MvsecEventSource::Open(path_, Dataset(side), rig_.raw(side).width,
-                                                   rig_.raw(side).height, &s));
+    EVTRACK_RETURN_IF_ERROR(
+        MvsecEventSource::Open(path_, Dataset(side), rig_.raw(side).width, rig_.raw(side).height, &s));
     *out = std::move(s);
     return Status::Ok();
   }
@@ -233,7 +234,8 @@ Status ReadMvsecPoses(const std::string& path, Trajectory* gt) {
     const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
     if (!M.allFinite() || !std::isfinite(t[i])) continue;  // MVSEC marks missing poses with NaN
     if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-3 || R.determinant() < 0)
-      return Status::Error(path + ": 'davis/left/pose' row " + std::to_string(i) + " is not a rigid transform");
+      return Status::Error(path + ": 'davis/left/pose' row " + std::to_string(i) +
+                           " is not a rigid transform");
     const int64_t t_ns = SecToNs(t[i]);
     if (!out.empty() && t_ns <= out.t_end_ns())
       return Status::Error(path + ": 'davis/left/pose_ts' row " + std::to_string(i) + " does not increase");
@@ -272,7 +274,8 @@ std::string MvsecGroundTruthPath(const std::string& data_path) {
   return data_path.substr(0, at) + "_gt" + data_path.substr(at + 5);
 }
 
-Status OpenMvsecSequence(const std::string& path, const DatasetConfig& config, std::unique_ptr<Sequence>* out) {
+Status OpenMvsecSequence(const std::string& path, const DatasetConfig& config,
+                         std::unique_ptr<Sequence>* out) {
   std::unique_ptr<MvsecSequence> seq(new MvsecSequence());
   seq->path_ = path;
   const size_t slash = path.rfind('/');

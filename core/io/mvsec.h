@@ -23,7 +23,8 @@ namespace evtrack {
 // True for an HDF5 file containing `dataset` (a '/'-separated path).
 bool H5FileHasDataset(const std::string& path, const std::string& dataset);
 bool IsMvsecFile(const std::string& path);
-Status OpenMvsecSequence(const std::string& path, const DatasetConfig& config, std::unique_ptr<Sequence>* out);
+Status OpenMvsecSequence(const std::string& path, const DatasetConfig& config,
+                         std::unique_ptr<Sequence>* out);
 // The `_gt` file of a `_data` file ("" if the name has no "_data").
 std::string MvsecGroundTruthPath(const std::string& data_path);
 void RegisterMvsecFormat();

@@ -1,10 +1,10 @@
 #include "core/io/project_calib.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
-
-#include <yaml-cpp/yaml.h>
 
 #include "core/config.h"
 
@@ -57,7 +57,8 @@ void ReadCamera(YamlReader r, const std::string& side, PinholeCamera* cam, Eigen
   r.Finish();
   if (res.size() != 2 || res[0] <= 0 || res[1] <= 0 || res[0] > 65535 || res[1] > 65535)
     r.Fail("resolution", "expected [width, height] with positive values");
-  if (k.size() != 4 || !(k[0] > 0) || !(k[1] > 0)) r.Fail("intrinsics", "expected [fx, fy, cx, cy] with fx, fy > 0");
+  if (k.size() != 4 || !(k[0] > 0) || !(k[1] > 0))
+    r.Fail("intrinsics", "expected [fx, fy, cx, cy] with fx, fy > 0");
   cam->width = res[0];
   cam->height = res[1];
   cam->fx = k[0];

@@ -77,8 +77,8 @@ class MsgReader {
   }
   void Pose(PoseMsg* m) {
     const double x = F64("pose.position.x"), y = F64("pose.position.y"), z = F64("pose.position.z");
-    const double qx = F64("pose.orientation.x"), qy = F64("pose.orientation.y"), qz = F64("pose.orientation.z"),
-                 qw = F64("pose.orientation.w");
+    const double qx = F64("pose.orientation.x"), qy = F64("pose.orientation.y"),
+                 qz = F64("pose.orientation.z"), qw = F64("pose.orientation.w");
     m->position = Eigen::Vector3d(x, y, z);
     m->orientation = Eigen::Quaterniond(qw, qx, qy, qz);
   }
@@ -164,7 +164,8 @@ Status DecodeCameraInfo(const uint8_t* data, size_t size, CameraInfoMsg* m) {
   m->width = r.U32("width");
   m->distortion_model = r.String("distortion_model");
   const uint32_t nd = r.U32("D (count)");
-  if (r.ok() && static_cast<uint64_t>(nd) * 8 > r.left()) r.Fail("D", std::to_string(nd) + " coefficients do not fit");
+  if (r.ok() && static_cast<uint64_t>(nd) * 8 > r.left())
+    r.Fail("D", std::to_string(nd) + " coefficients do not fit");
   m->D.clear();
   for (uint32_t i = 0; r.ok() && i < nd; ++i) m->D.push_back(r.F64("D"));
   for (double& v : m->K) v = r.F64("K");
@@ -212,8 +213,8 @@ Status DecodeEventPacket(const uint8_t* data, size_t size, EventPacketMsg* m) {
   return r.Finish();
 }
 
-Status Evt3Decoder::Decode(const uint8_t* bytes, size_t size, bool big_endian, uint32_t width, uint32_t height,
-                           int64_t header_stamp_ns, EventStream* out) {
+Status Evt3Decoder::Decode(const uint8_t* bytes, size_t size, bool big_endian, uint32_t width,
+                           uint32_t height, int64_t header_stamp_ns, EventStream* out) {
   if (size % 2 != 0)
     return Status::Error("evt3: " + std::to_string(size) + " bytes is not a whole number of 16-bit words");
   const size_t nw = size / 2;
@@ -371,8 +372,8 @@ void EncodeEvt3(const EventView& ev, int64_t t_base_ns, std::vector<uint8_t>* o)
     }
     // A run: same time, row and polarity, strictly increasing x within 12 of the base.
     size_t j = i + 1;
-    while (j < ev.size && ev.t_ns[j] == ev.t_ns[i] && ev.y[j] == ev.y[i] && ev.polarity[j] == ev.polarity[i] &&
-           ev.x[j] > ev.x[j - 1] && ev.x[j] - ev.x[i] < 12)
+    while (j < ev.size && ev.t_ns[j] == ev.t_ns[i] && ev.y[j] == ev.y[i] &&
+           ev.polarity[j] == ev.polarity[i] && ev.x[j] > ev.x[j - 1] && ev.x[j] - ev.x[i] < 12)
       ++j;
     if (j - i >= 2) {
       PutU16(o, static_cast<uint16_t>(0x3000 | (ev.polarity[i] ? 0x800 : 0) | (ev.x[i] & 0x7FF)));

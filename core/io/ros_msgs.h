@@ -21,13 +21,12 @@
 // Every decoder checks each length against the message size; errors say
 // which field at which byte offset of the message (callers prefix the file
 // and the message's place in it).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "core/events.h"
 #include "core/status.h"
@@ -129,7 +128,8 @@ void EncodeEventArray(const RosHeader& h, uint32_t width, uint32_t height, const
 void EncodeCameraInfo(const CameraInfoMsg& m, std::vector<uint8_t>* out);
 void EncodePoseStamped(const PoseMsg& m, std::vector<uint8_t>* out);
 void EncodeOdometry(const PoseMsg& m, std::vector<uint8_t>* out);
-void EncodeEventPacket(const EventPacketMsg& m, const std::vector<uint8_t>& events, std::vector<uint8_t>* out);
+void EncodeEventPacket(const EventPacketMsg& m, const std::vector<uint8_t>& events,
+                       std::vector<uint8_t>* out);
 // EVT 3.0 words (little endian) for time-sorted events with t in whole
 // microseconds of the sensor clock t_us = (t_ns - t_base_ns) / 1000; emits
 // TIME_HIGH/TIME_LOW on change, ADDR_Y on change, and VECT_BASE_X + VECT_12 /

@@ -1,12 +1,12 @@
 #include "core/io/rosbag.h"
 
+#include <bzlib.h>
+#include <lz4frame.h>
+
 #include <algorithm>
 #include <cstring>
 #include <limits>
 #include <string_view>
-
-#include <bzlib.h>
-#include <lz4frame.h>
 
 namespace evtrack {
 
@@ -14,8 +14,8 @@ namespace {
 
 constexpr char kMagic[] = "#ROSBAG V2.0\n";
 constexpr size_t kMagicLen = 13;
-constexpr uint8_t kOpMessage = 0x02, kOpBagHeader = 0x03, kOpIndex = 0x04, kOpChunk = 0x05, kOpChunkInfo = 0x06,
-                  kOpConnection = 0x07;
+constexpr uint8_t kOpMessage = 0x02, kOpBagHeader = 0x03, kOpIndex = 0x04, kOpChunk = 0x05,
+                  kOpChunkInfo = 0x06, kOpConnection = 0x07;
 
 std::string At(const std::string& path, uint64_t offset) {
   return path + ": byte " + std::to_string(offset) + ": ";
@@ -91,7 +91,8 @@ struct RecordRef {
   uint64_t end = 0;
 };
 
-Status ReadRecordHeader(std::FILE* f, const std::string& path, uint64_t file_size, uint64_t pos, RecordRef* r) {
+Status ReadRecordHeader(std::FILE* f, const std::string& path, uint64_t file_size, uint64_t pos,
+                        RecordRef* r) {
   r->pos = pos;
   uint8_t len4[4];
   if (pos + 4 > file_size || !ReadAt(f, pos, len4, 4))
@@ -121,12 +122,18 @@ Status ParseConnectionData(const uint8_t* data, size_t n, BagConnection* c, cons
   const bool ok = ForEachField(
       data, n,
       [&](std::string_view name, std::string_view value) {
-        if (name == "type") c->type.assign(value);
-        else if (name == "md5sum") c->md5sum.assign(value);
-        else if (name == "message_definition") c->message_definition.assign(value);
-        else if (name == "callerid") c->callerid.assign(value);
-        else if (name == "latching") c->latching = value == "1";
-        else if (name == "topic" && c->topic.empty()) c->topic.assign(value);
+        if (name == "type")
+          c->type.assign(value);
+        else if (name == "md5sum")
+          c->md5sum.assign(value);
+        else if (name == "message_definition")
+          c->message_definition.assign(value);
+        else if (name == "callerid")
+          c->callerid.assign(value);
+        else if (name == "latching")
+          c->latching = value == "1";
+        else if (name == "topic" && c->topic.empty())
+          c->topic.assign(value);
       },
       &bad, &why);
   if (!ok) return Status::Error(where + "connection header, offset " + std::to_string(bad) + ": " + why);
@@ -228,8 +235,9 @@ Status BagReader::Open(const std::string& path, std::unique_ptr<BagReader>* out)
     return Status::Error(At(path, kMagicLen) + "expected the bag header record (op 0x03), got op " +
                          std::to_string(op));
   if (index_pos == 0)
-    return Status::Error(path + ": the bag is not indexed (index_pos = 0; recording was interrupted?): run "
-                                "`rosbag reindex` on it");
+    return Status::Error(path +
+                         ": the bag is not indexed (index_pos = 0; recording was interrupted?): run "
+                         "`rosbag reindex` on it");
   if (index_pos < rec.end || index_pos >= index->file_size)
     return Status::Error(At(path, kMagicLen) + "index_pos " + std::to_string(index_pos) +
                          " points outside the file (size " + std::to_string(index->file_size) + ")");
@@ -303,8 +311,8 @@ Status BagReader::Open(const std::string& path, std::unique_ptr<BagReader>* out)
     pos = rec.end;
   }
   if (index->connections.size() != conn_count || index->chunks.size() != chunk_count)
-    return Status::Error(path + ": truncated index: expected " + std::to_string(conn_count) + " connections and " +
-                         std::to_string(chunk_count) + " chunk infos, found " +
+    return Status::Error(path + ": truncated index: expected " + std::to_string(conn_count) +
+                         " connections and " + std::to_string(chunk_count) + " chunk infos, found " +
                          std::to_string(index->connections.size()) + " and " +
                          std::to_string(index->chunks.size()));
   std::sort(index->chunks.begin(), index->chunks.end(),
@@ -375,9 +383,11 @@ Status BagCursor::LoadChunk(const BagChunkInfo& ch) {
           },
           &bad, &why))
     return Status::Error(At(path, ch.chunk_pos + 4 + bad) + "chunk record header: " + why);
-  if (!field_ok || !has_size) return Status::Error(At(path, ch.chunk_pos) + "chunk record: bad or missing 'size' field");
+  if (!field_ok || !has_size)
+    return Status::Error(At(path, ch.chunk_pos) + "chunk record: bad or missing 'size' field");
   if (op != kOpChunk)
-    return Status::Error(At(path, ch.chunk_pos) + "expected a chunk record (op 0x05), got op " + std::to_string(op));
+    return Status::Error(At(path, ch.chunk_pos) + "expected a chunk record (op 0x05), got op " +
+                         std::to_string(op));
   raw_.resize(rec.data_len);
   if (rec.data_len > 0 && !ReadAt(file_, rec.data_pos, raw_.data(), rec.data_len))
     return Status::Error(At(path, rec.data_pos) + "read error in chunk data");
@@ -390,8 +400,8 @@ Status BagCursor::LoadChunk(const BagChunkInfo& ch) {
                          std::to_string(rec.data_len) + " stored bytes");
   if (compression == "none") {
     if (rec.data_len != size)
-      return Status::Error(where + "data length " + std::to_string(rec.data_len) + " differs from its size field " +
-                           std::to_string(size));
+      return Status::Error(where + "data length " + std::to_string(rec.data_len) +
+                           " differs from its size field " + std::to_string(size));
     chunk_data_ = raw_.data();
     chunk_size_ = raw_.size();
   } else if (compression == "bz2") {
@@ -431,7 +441,8 @@ Status BagCursor::LoadChunk(const BagChunkInfo& ch) {
       in_pos += in_n;
       out_pos += out_n;
       if (rc != 0 && in_n == 0 && out_n == 0)
-        return Status::Error(where + "does not decompress (lz4 frame truncated or larger than its size field " +
+        return Status::Error(where +
+                             "does not decompress (lz4 frame truncated or larger than its size field " +
                              std::to_string(size) + ")");
     }
     if (out_pos != size)

@@ -69,8 +69,8 @@ struct BagMessage {
   int64_t t_ns = 0;  // record (receive) time
   const uint8_t* data = nullptr;
   uint32_t size = 0;
-  uint64_t chunk_pos = 0;       // file offset of the chunk record holding it
-  uint64_t offset_in_chunk = 0; // offset of the message record in the uncompressed chunk
+  uint64_t chunk_pos = 0;        // file offset of the chunk record holding it
+  uint64_t offset_in_chunk = 0;  // offset of the message record in the uncompressed chunk
 };
 
 struct BagFilter {
@@ -154,8 +154,8 @@ bool LooksLikeBag(const std::string& path);
 
 // Little-endian helpers shared with the message decoders.
 inline uint32_t LoadU32(const uint8_t* p) {
-  return static_cast<uint32_t>(p[0]) | (static_cast<uint32_t>(p[1]) << 8) | (static_cast<uint32_t>(p[2]) << 16) |
-         (static_cast<uint32_t>(p[3]) << 24);
+  return static_cast<uint32_t>(p[0]) | (static_cast<uint32_t>(p[1]) << 8) |
+         (static_cast<uint32_t>(p[2]) << 16) | (static_cast<uint32_t>(p[3]) << 24);
 }
 inline uint64_t LoadU64(const uint8_t* p) {
   return static_cast<uint64_t>(LoadU32(p)) | (static_cast<uint64_t>(LoadU32(p + 4)) << 32);

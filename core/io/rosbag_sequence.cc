@@ -127,17 +127,19 @@ class BagEventSource : public EventSource {
         return Status::Error(MsgWhere(cursor_->index(), m) + s.message() + " (events start at byte " +
                              std::to_string(pk.events_offset) + " of the message)");
     } else {
-      return Status::Error(MsgWhere(cursor_->index(), m) + "type '" + m.connection->type +
-                           "' carries no events (expected dvs_msgs/EventArray or event_camera_msgs/EventPacket)");
+      return Status::Error(
+          MsgWhere(cursor_->index(), m) + "type '" + m.connection->type +
+          "' carries no events (expected dvs_msgs/EventArray or event_camera_msgs/EventPacket)");
     }
     if (w > 0 && h > 0) {
       const uint16_t* xs = pending_.x().data();
       const uint16_t* ys = pending_.y().data();
       for (size_t i = before; i < pending_.size(); ++i) {
         if (xs[i] >= w || ys[i] >= h)
-          return Status::Error(MsgWhere(cursor_->index(), m) + "event " + std::to_string(i - before) + " at (x " +
-                               std::to_string(xs[i]) + ", y " + std::to_string(ys[i]) + ") is outside the " +
-                               std::to_string(w) + " x " + std::to_string(h) + " sensor");
+          return Status::Error(MsgWhere(cursor_->index(), m) + "event " + std::to_string(i - before) +
+                               " at (x " + std::to_string(xs[i]) + ", y " + std::to_string(ys[i]) +
+                               ") is outside the " + std::to_string(w) + " x " + std::to_string(h) +
+                               " sensor");
       }
     }
     return Status::Ok();
@@ -170,11 +172,11 @@ class BagSequence : public Sequence {
       std::string list;
       for (const BagConnection& c : bag_->index().connections)
         if (IsEventType(c.type)) list += (list.empty() ? "" : ", ") + c.topic;
-      return Status::Error(path_ + ": no " + (side == CameraSide::kLeft ? "left" : "right") +
-                           " event topic (looked for '" +
-                           (side == CameraSide::kLeft ? config_.left_events_topic : config_.right_events_topic) +
-                           "'; event topics in the bag: " + (list.empty() ? "none" : list) + ")" +
-                           (side == CameraSide::kRight ? ": this sequence is monocular" : ""));
+      return Status::Error(
+          path_ + ": no " + (side == CameraSide::kLeft ? "left" : "right") + " event topic (looked for '" +
+          (side == CameraSide::kLeft ? config_.left_events_topic : config_.right_events_topic) +
+          "'; event topics in the bag: " + (list.empty() ? "none" : list) + ")" +
+          (side == CameraSide::kRight ? ": this sequence is monocular" : ""));
     }
     return OpenBagEventSource(*bag_, topic, rig_.raw(side).width, rig_.raw(side).height, out);
   }
@@ -182,7 +184,7 @@ class BagSequence : public Sequence {
   bool KnownEventCounts(CameraSide side, EventCounts* c) const override {
     const std::string& topic = side == CameraSide::kLeft ? left_topic_ : right_topic_;
     if (!topic.empty()) return false;  // must decode
-    *c = EventCounts();                 // no topic: no events
+    *c = EventCounts();                // no topic: no events
     return true;
   }
 
@@ -205,7 +207,9 @@ class BagSequence : public Sequence {
 
     // Event topics.
     // (A topic whose connections carry no messages is no event source.)
-    auto has_events = [&](const BagConnection& c) { return IsEventType(c.type) && idx.MessageCount(c.id) > 0; };
+    auto has_events = [&](const BagConnection& c) {
+      return IsEventType(c.type) && idx.MessageCount(c.id) > 0;
+    };
     auto pick = [&](const std::string& wanted, const char* side_word) -> std::string {
       for (const BagConnection& c : idx.connections)
         if (c.topic == wanted && has_events(c)) return c.topic;
@@ -242,8 +246,9 @@ class BagSequence : public Sequence {
         EVTRACK_RETURN_IF_ERROR(seq->rig_.ComputeRectification());
         calibrated = true;
       } else if (src == "camera_info") {
-        return Status::Error(path + ": no sensor_msgs/CameraInfo on '" + config.left_camera_info_topic + "' and '" +
-                             config.right_camera_info_topic + "' (calibration.source is camera_info)");
+        return Status::Error(path + ": no sensor_msgs/CameraInfo on '" + config.left_camera_info_topic +
+                             "' and '" + config.right_camera_info_topic +
+                             "' (calibration.source is camera_info)");
       }
     }
     if (!calibrated) {
@@ -284,7 +289,8 @@ class BagSequence : public Sequence {
   }
 
  private:
-  static Status ReadCameraInfo(const BagReader& bag, const std::string& topic, RosCameraCalib* cal, bool* found) {
+  static Status ReadCameraInfo(const BagReader& bag, const std::string& topic, RosCameraCalib* cal,
+                               bool* found) {
     *found = false;
     if (bag.index().ConnectionsOnTopic(topic).empty()) return Status::Ok();
     BagFilter f;
@@ -354,8 +360,10 @@ class BagSequence : public Sequence {
     while (cur->Next(&m)) {
       PoseMsg p;
       Status s;
-      if (m.connection->type == "geometry_msgs/PoseStamped") s = DecodePoseStamped(m.data, m.size, &p);
-      else if (m.connection->type == "nav_msgs/Odometry") s = DecodeOdometry(m.data, m.size, &p);
+      if (m.connection->type == "geometry_msgs/PoseStamped")
+        s = DecodePoseStamped(m.data, m.size, &p);
+      else if (m.connection->type == "nav_msgs/Odometry")
+        s = DecodeOdometry(m.data, m.size, &p);
       else
         return Status::Error(MsgWhere(bag.index(), m) + "ground-truth topic has type '" + m.connection->type +
                              "' (expected geometry_msgs/PoseStamped or nav_msgs/Odometry)");

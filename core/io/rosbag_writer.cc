@@ -1,10 +1,10 @@
 #include "core/io/rosbag_writer.h"
 
-#include <algorithm>
-#include <cstring>
-
 #include <bzlib.h>
 #include <lz4frame.h>
+
+#include <algorithm>
+#include <cstring>
 
 namespace evtrack {
 
@@ -99,8 +99,8 @@ Status BagWriter::Open(const std::string& path, const std::string& compression, 
   return WriteBytes(BagHeaderRecord(0, 0, 0));
 }
 
-uint32_t BagWriter::AddConnection(const std::string& topic, const std::string& type, const std::string& md5sum,
-                                  const std::string& message_definition) {
+uint32_t BagWriter::AddConnection(const std::string& topic, const std::string& type,
+                                  const std::string& md5sum, const std::string& message_definition) {
   conns_.push_back({topic, type, md5sum, message_definition});
   conn_in_chunk_.push_back(false);
   return static_cast<uint32_t>(conns_.size() - 1);
@@ -194,8 +194,8 @@ Status BagWriter::Close() {
   EVTRACK_RETURN_IF_ERROR(FlushChunk());
   const uint64_t index_pos = pos_;
   for (uint32_t c = 0; c < conns_.size(); ++c)
-    EVTRACK_RETURN_IF_ERROR(
-        WriteBytes(ConnectionRecord(c, conns_[c].topic, conns_[c].type, conns_[c].md5sum, conns_[c].definition)));
+    EVTRACK_RETURN_IF_ERROR(WriteBytes(
+        ConnectionRecord(c, conns_[c].topic, conns_[c].type, conns_[c].md5sum, conns_[c].definition)));
   for (const ChunkInfo& ci : chunk_infos_) {
     std::vector<uint8_t> h, d, rec;
     AppendBagField(&h, "op", Op(0x06));
@@ -211,9 +211,10 @@ Status BagWriter::Close() {
     AppendBagRecord(&rec, h, d.data(), d.size());
     EVTRACK_RETURN_IF_ERROR(WriteBytes(rec));
   }
-  const std::vector<uint8_t> header =
-      BagHeaderRecord(index_pos, static_cast<uint32_t>(conns_.size()), static_cast<uint32_t>(chunk_infos_.size()));
-  if (fseeko(file_, 13, SEEK_SET) != 0 || std::fwrite(header.data(), 1, header.size(), file_) != header.size())
+  const std::vector<uint8_t> header = BagHeaderRecord(index_pos, static_cast<uint32_t>(conns_.size()),
+                                                      static_cast<uint32_t>(chunk_infos_.size()));
+  if (fseeko(file_, 13, SEEK_SET) != 0 ||
+      std::fwrite(header.data(), 1, header.size(), file_) != header.size())
     return Status::Error(path_ + ": cannot rewrite the bag header");
   const bool ok = std::fclose(file_) == 0;
   file_ = nullptr;

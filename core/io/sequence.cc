@@ -53,8 +53,9 @@ Status OpenSequence(const std::string& path_or_name, const SequenceOpenOptions& 
   }
   std::string names;
   for (const Format& f : Registry()) names += (names.empty() ? "" : ", ") + f.name;
-  return Status::Error(path_or_name + ": not a readable sequence (not a built-in name, and no format recognises it; formats: " +
-                       names + ")");
+  return Status::Error(
+      path_or_name +
+      ": not a readable sequence (not a built-in name, and no format recognises it; formats: " + names + ")");
 }
 
 }  // namespace evtrack

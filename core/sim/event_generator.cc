@@ -32,7 +32,9 @@ bool EventGeneratorOptions::Check(std::string* why) const {
 }
 
 namespace {
-double Uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0); }
+double Uniform01(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
+}
 // Box-Muller (portable: no dependence on the standard library's normal_distribution).
 double Normal(std::mt19937_64& rng) {
   const double u1 = std::max(Uniform01(rng), 1e-300), u2 = Uniform01(rng);
@@ -40,7 +42,8 @@ double Normal(std::mt19937_64& rng) {
 }
 }  // namespace
 
-EventGenerator::EventGenerator(int width, int height, const EventGeneratorOptions& o) : w_(width), h_(height), o_(o) {
+EventGenerator::EventGenerator(int width, int height, const EventGeneratorOptions& o)
+    : w_(width), h_(height), o_(o) {
   const size_t n = size_t(w_) * h_;
   ref_.assign(n, 0.0f);
   last_.assign(n, 0.0f);
@@ -55,7 +58,9 @@ EventGenerator::EventGenerator(int width, int height, const EventGeneratorOption
   noise_rng_.seed(o.seed ^ 0x6E6F697365ULL);
 }
 
-uint64_t EventGenerator::MixSeedForThresholds(uint64_t seed) { return seed * 0x9E3779B97F4A7C15ULL + 0x7468726573ULL; }
+uint64_t EventGenerator::MixSeedForThresholds(uint64_t seed) {
+  return seed * 0x9E3779B97F4A7C15ULL + 0x7468726573ULL;
+}
 
 double EventGenerator::NextNoiseGapUs() {
   const double rate_per_us = o_.noise_rate_hz * double(w_) * h_ * 1e-6;

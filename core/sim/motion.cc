@@ -10,18 +10,25 @@ namespace evtrack {
 namespace sim {
 
 bool ParseMotionKind(const std::string& name, MotionKind* kind) {
-  if (name == "planar") *kind = MotionKind::kPlanar;
-  else if (name == "6dof") *kind = MotionKind::kSixDof;
-  else if (name == "hover") *kind = MotionKind::kHover;
-  else return false;
+  if (name == "planar")
+    *kind = MotionKind::kPlanar;
+  else if (name == "6dof")
+    *kind = MotionKind::kSixDof;
+  else if (name == "hover")
+    *kind = MotionKind::kHover;
+  else
+    return false;
   return true;
 }
 
 const char* MotionKindName(MotionKind kind) {
   switch (kind) {
-    case MotionKind::kPlanar: return "planar";
-    case MotionKind::kSixDof: return "6dof";
-    case MotionKind::kHover: return "hover";
+    case MotionKind::kPlanar:
+      return "planar";
+    case MotionKind::kSixDof:
+      return "6dof";
+    case MotionKind::kHover:
+      return "hover";
   }
   return "?";
 }
@@ -59,7 +66,9 @@ class WaveMotion : public Motion {
 // 0 until b, cosine ramp back to 1 over [b, b+r], then 1.
 double Progress(double t, const HoverTiming& h) {
   const double a = h.hover_start_s, r = h.ramp_s, b = h.hover_end_s;
-  auto down = [&](double x) { return 0.5 * x + 0.5 * r / M_PI * std::sin(M_PI * x / r); };  // int of 0.5(1+cos)
+  auto down = [&](double x) {
+    return 0.5 * x + 0.5 * r / M_PI * std::sin(M_PI * x / r);
+  };  // int of 0.5(1+cos)
   auto up = [&](double x) { return 0.5 * x - 0.5 * r / M_PI * std::sin(M_PI * x / r); };
   if (t <= a) return t;
   if (t <= a + r) return a + down(t - a);
@@ -83,10 +92,12 @@ class HoverMotion : public Motion {
     }
   }
   Eigen::Vector3d Position(double t) const override {
-    return base_->Position(Progress(t, h_)) + Eigen::Vector3d(jitter_[0].At(t), jitter_[1].At(t), jitter_[2].At(t));
+    return base_->Position(Progress(t, h_)) +
+           Eigen::Vector3d(jitter_[0].At(t), jitter_[1].At(t), jitter_[2].At(t));
   }
   Eigen::Vector3d Rpy(double t) const override {
-    return base_->Rpy(Progress(t, h_)) + Eigen::Vector3d(jitter_[3].At(t), jitter_[4].At(t), jitter_[5].At(t));
+    return base_->Rpy(Progress(t, h_)) +
+           Eigen::Vector3d(jitter_[3].At(t), jitter_[4].At(t), jitter_[5].At(t));
   }
 
  private:

@@ -36,8 +36,8 @@ inline float ApproxLog2(float x) {
 }
 // A quad expressed in the camera frame for one frame.
 struct CamQuad {
-  float nx, ny, nz, num;     // plane n.p = num (n unit, camera frame); ray s = num / (n.d)
-  float ox, oy, oz;          // quad origin (camera frame)
+  float nx, ny, nz, num;  // plane n.p = num (n unit, camera frame); ray s = num / (n.d)
+  float ox, oy, oz;       // quad origin (camera frame)
   float ux, uy, uz, vx, vy, vz;
   float su, sv, tpm, u0, v0;
   const MipTexture* tex;
@@ -52,13 +52,24 @@ void Renderer::Render(const SE3& T_world_cam, float* intensity, float* depth_m) 
   for (const Quad& q : scene_.quads) {
     const Eigen::Vector3d n = Rt * q.normal(), o = Rt * (q.origin - c), u = Rt * q.axis_u, v = Rt * q.axis_v;
     CamQuad cq;
-    cq.nx = float(n.x()); cq.ny = float(n.y()); cq.nz = float(n.z());
+    cq.nx = float(n.x());
+    cq.ny = float(n.y());
+    cq.nz = float(n.z());
     cq.num = float(n.dot(o));
-    cq.ox = float(o.x()); cq.oy = float(o.y()); cq.oz = float(o.z());
-    cq.ux = float(u.x()); cq.uy = float(u.y()); cq.uz = float(u.z());
-    cq.vx = float(v.x()); cq.vy = float(v.y()); cq.vz = float(v.z());
-    cq.su = float(q.size_u); cq.sv = float(q.size_v); cq.tpm = float(q.texels_per_m);
-    cq.u0 = float(q.tex_u0); cq.v0 = float(q.tex_v0);
+    cq.ox = float(o.x());
+    cq.oy = float(o.y());
+    cq.oz = float(o.z());
+    cq.ux = float(u.x());
+    cq.uy = float(u.y());
+    cq.uz = float(u.z());
+    cq.vx = float(v.x());
+    cq.vy = float(v.y());
+    cq.vz = float(v.z());
+    cq.su = float(q.size_u);
+    cq.sv = float(q.size_v);
+    cq.tpm = float(q.texels_per_m);
+    cq.u0 = float(q.tex_u0);
+    cq.v0 = float(q.tex_v0);
     cq.tex = scene_.textures[q.texture].get();
     quads.push_back(cq);
   }

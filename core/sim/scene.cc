@@ -6,20 +6,29 @@ namespace evtrack {
 namespace sim {
 
 bool ParseSceneKind(const std::string& name, SceneKind* kind) {
-  if (name == "office") *kind = SceneKind::kOffice;
-  else if (name == "poster") *kind = SceneKind::kPoster;
-  else if (name == "checkerboard") *kind = SceneKind::kCheckerboard;
-  else if (name == "boxes") *kind = SceneKind::kBoxes;
-  else return false;
+  if (name == "office")
+    *kind = SceneKind::kOffice;
+  else if (name == "poster")
+    *kind = SceneKind::kPoster;
+  else if (name == "checkerboard")
+    *kind = SceneKind::kCheckerboard;
+  else if (name == "boxes")
+    *kind = SceneKind::kBoxes;
+  else
+    return false;
   return true;
 }
 
 const char* SceneKindName(SceneKind kind) {
   switch (kind) {
-    case SceneKind::kOffice: return "office";
-    case SceneKind::kPoster: return "poster";
-    case SceneKind::kCheckerboard: return "checkerboard";
-    case SceneKind::kBoxes: return "boxes";
+    case SceneKind::kOffice:
+      return "office";
+    case SceneKind::kPoster:
+      return "poster";
+    case SceneKind::kCheckerboard:
+      return "checkerboard";
+    case SceneKind::kBoxes:
+      return "boxes";
   }
   return "?";
 }
@@ -27,8 +36,8 @@ const char* SceneKindName(SceneKind kind) {
 void Scene::AddBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, int texture, double tpm, double u0,
                    double v0) {
   const Eigen::Vector3d d = b - a;
-  auto add = [&](const Eigen::Vector3d& o, const Eigen::Vector3d& u, const Eigen::Vector3d& v, double su, double sv,
-                 double du) {
+  auto add = [&](const Eigen::Vector3d& o, const Eigen::Vector3d& u, const Eigen::Vector3d& v, double su,
+                 double sv, double du) {
     Quad q;
     q.origin = o;
     q.axis_u = u;
@@ -41,15 +50,17 @@ void Scene::AddBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, int textu
     q.tex_v0 = v0;
     quads.push_back(q);
   };
-  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
-  add(a, X, Y, d.x(), d.y(), 0);                                   // front (z = min)
-  add(a, Z, Y, d.z(), d.y(), d.x());                               // left side (x = min)
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(),
+                        Z = Eigen::Vector3d::UnitZ();
+  add(a, X, Y, d.x(), d.y(), 0);                                                 // front (z = min)
+  add(a, Z, Y, d.z(), d.y(), d.x());                                             // left side (x = min)
   add(Eigen::Vector3d(b.x(), a.y(), a.z()), Z, Y, d.z(), d.y(), d.x() + d.z());  // right side
-  add(a, X, Z, d.x(), d.z(), d.x() + 2 * d.z());                   // top (y = min)
+  add(a, X, Z, d.x(), d.z(), d.x() + 2 * d.z());                                 // top (y = min)
   add(Eigen::Vector3d(a.x(), b.y(), a.z()), X, Z, d.x(), d.z(), 2 * d.x() + 2 * d.z());  // bottom
 }
 
-bool Scene::Intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& dir, double* s_out, int* quad_out) const {
+bool Scene::Intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& dir, double* s_out,
+                      int* quad_out) const {
   double best = std::numeric_limits<double>::infinity();
   int best_q = -1;
   for (size_t i = 0; i < quads.size(); ++i) {

@@ -7,12 +7,11 @@
 // camera. A quad is origin + s*axis_u + t*axis_v, s in [0, size_u], t in
 // [0, size_v] (metres); its texture maps (s, t) to texels
 // (tex_u0 + s * texels_per_m, tex_v0 + t * texels_per_m).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "core/sim/texture.h"
 #include "core/status.h"
@@ -39,8 +38,8 @@ struct Scene {
   double wall_z = 2.0;      // the main wall (for trajectories and checks)
 
   // Adds the 5 visible faces (all but the back, z = max) of an axis-aligned box.
-  void AddBox(const Eigen::Vector3d& min_corner, const Eigen::Vector3d& max_corner, int texture, double texels_per_m,
-              double tex_u0, double tex_v0);
+  void AddBox(const Eigen::Vector3d& min_corner, const Eigen::Vector3d& max_corner, int texture,
+              double texels_per_m, double tex_u0, double tex_v0);
   // Nearest hit along origin + s * dir (s > 0); false if none.
   bool Intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double* s, int* quad) const;
 };

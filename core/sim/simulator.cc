@@ -17,13 +17,15 @@ bool SimulatorOptions::Check(std::string* why) const {
     *why = m;
     return false;
   };
-  if (width < 8 || height < 8 || width > 4096 || height > 4096) return fail("width/height must be in [8, 4096]");
+  if (width < 8 || height < 8 || width > 4096 || height > 4096)
+    return fail("width/height must be in [8, 4096]");
   if (!(focal_px > 0)) return fail("focal_px must be > 0");
   if (stereo && !(baseline_m > 0)) return fail("baseline_m must be > 0");
   if (!events.Check(why)) return false;
   if (!(max_px_per_step > 0) || max_px_per_step > 5) return fail("max_px_per_step must be in (0, 5]");
   if (min_step_us < 1 || max_step_us < min_step_us) return fail("need 1 <= min_step_us <= max_step_us");
-  if (!(depth_rate_hz >= 0) || depth_rate_hz > 1000) return fail("depth_rate_hz must be in [0, 1000] (0: no depth)");
+  if (!(depth_rate_hz >= 0) || depth_rate_hz > 1000)
+    return fail("depth_rate_hz must be in [0, 1000] (0: no depth)");
   if (!(gt_rate_hz > 0) || gt_rate_hz > 10000) return fail("gt_rate_hz must be in (0, 10000]");
   if (!(duration_s > 0) || duration_s > 3600) return fail("duration_s must be in (0, 3600]");
   if (t_begin_ns % 1000 != 0) return fail("t_begin_ns must be a whole microsecond");
@@ -192,14 +194,16 @@ Status Simulator::Run(const EventChunkFn& on_events, const DepthFrameFn& on_dept
   const Trajectory gt = GroundTruth();
   summary->mean_speed_mps = gt.PathLengthM() / std::max(1e-9, gt.DurationSec());
   for (const StampedPose& p : gt.poses())
-    summary->max_rotation_deg =
-        std::max(summary->max_rotation_deg,
-                 RotationAngle(gt[0].T_world_cam.rotation().transpose() * p.T_world_cam.rotation()) * 180 / M_PI);
+    summary->max_rotation_deg = std::max(
+        summary->max_rotation_deg,
+        RotationAngle(gt[0].T_world_cam.rotation().transpose() * p.T_world_cam.rotation()) * 180 / M_PI);
   summary->wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return Status::Ok();
 }
 
-Scene MakeSpecScene(const SimulationSpec& spec, uint64_t seed) { return MakeScene(spec.scene, MixSeed(seed, 1)); }
+Scene MakeSpecScene(const SimulationSpec& spec, uint64_t seed) {
+  return MakeScene(spec.scene, MixSeed(seed, 1));
+}
 
 std::unique_ptr<Motion> MakeSpecMotion(const SimulationSpec& spec, uint64_t seed, const Scene& scene) {
   return MakeMotion(spec.motion, MixSeed(seed, 2), scene.wall_z, spec.hover);
@@ -215,10 +219,11 @@ Status SimulateToFolder(const std::string& name, const SimulationSpec& spec, con
   SequenceFolderWriter w;
   const bool with_depth = o.depth_rate_hz > 0;
   EVTRACK_RETURN_IF_ERROR(w.Open(dir, o.Rig(), sim.t_begin_ns(), with_depth));
-  EVTRACK_RETURN_IF_ERROR(sim.Run(
-      [&](CameraSide side, const EventStream& c) { return w.AppendEvents(side, c.All()); },
-      with_depth ? DepthFrameFn([&](int64_t t, const float* d) { return w.AppendDepth(t, d); }) : DepthFrameFn(),
-      "simulating " + name, summary));
+  EVTRACK_RETURN_IF_ERROR(
+      sim.Run([&](CameraSide side, const EventStream& c) { return w.AppendEvents(side, c.All()); },
+              with_depth ? DepthFrameFn([&](int64_t t, const float* d) { return w.AppendDepth(t, d); })
+                         : DepthFrameFn(),
+              "simulating " + name, summary));
   YAML::Node source;
   source["generator"] = "evtrack simulator (core/sim)";
   source["scene"] = SceneKindName(spec.scene);

@@ -16,11 +16,11 @@
 // Ground truth: T_world_leftcam at gt_rate_hz (stamps t_begin + k / rate);
 // depth frames of the left camera at depth_rate_hz (stamps t_begin + k / rate),
 // rounded to 16 mantissa bits (relative error <= 2^-17) so they compress well.
+#include <yaml-cpp/yaml.h>
+
 #include <cstdint>
 #include <functional>
 #include <string>
-
-#include <yaml-cpp/yaml.h>
 
 #include "core/camera.h"
 #include "core/events.h"
@@ -63,7 +63,7 @@ struct SimulationSummary {
   EventCounts left, right;
   uint64_t noise_left = 0, noise_right = 0;
   double duration_s = 0;
-  uint64_t steps = 0;       // rendered instants (per camera)
+  uint64_t steps = 0;  // rendered instants (per camera)
   uint64_t depth_frames = 0;
   double mean_speed_mps = 0;
   double max_rotation_deg = 0;  // largest rotation from the first pose

@@ -64,8 +64,10 @@ struct Canvas {
   }
   void Ellipse(double cx, double cy, double rx, double ry, double angle, float v) {
     const double rmax = std::max(rx, ry);
-    const int x0 = std::max(0, static_cast<int>(cx - rmax - 1)), x1 = std::min(w - 1, static_cast<int>(cx + rmax + 1));
-    const int y0 = std::max(0, static_cast<int>(cy - rmax - 1)), y1 = std::min(h - 1, static_cast<int>(cy + rmax + 1));
+    const int x0 = std::max(0, static_cast<int>(cx - rmax - 1)),
+              x1 = std::min(w - 1, static_cast<int>(cx + rmax + 1));
+    const int y0 = std::max(0, static_cast<int>(cy - rmax - 1)),
+              y1 = std::min(h - 1, static_cast<int>(cy + rmax + 1));
     const double c = std::cos(angle), s = std::sin(angle);
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
@@ -161,16 +163,20 @@ MipTexture MakeOfficeTexture(uint64_t seed, int w, int h, double tpm) {
     c.FrameRect(x, y, x + sx, y + sy, 0.02 * tpm, v > 0.5f ? 0.1f : 0.85f);
     if (rng.U() < 0.4) {  // window / shelf grid
       const int nx = 2 + rng.I(3), ny = 2 + rng.I(3);
-      for (int k = 1; k < nx; ++k) c.FillRect(x + k * sx / nx - 0.01 * tpm, y, x + k * sx / nx + 0.01 * tpm, y + sy, 0.1f);
-      for (int k = 1; k < ny; ++k) c.FillRect(x, y + k * sy / ny - 0.01 * tpm, x + sx, y + k * sy / ny + 0.01 * tpm, 0.1f);
+      for (int k = 1; k < nx; ++k)
+        c.FillRect(x + k * sx / nx - 0.01 * tpm, y, x + k * sx / nx + 0.01 * tpm, y + sy, 0.1f);
+      for (int k = 1; k < ny; ++k)
+        c.FillRect(x, y + k * sy / ny - 0.01 * tpm, x + sx, y + k * sy / ny + 0.01 * tpm, 0.1f);
     }
   }
   for (int i = 0; i < n_mid; ++i) {
     const double sx = rng.U(0.06, 0.35) * tpm, sy = rng.U(0.06, 0.35) * tpm;
     const double x = rng.U(-0.05, 1.0) * w, y = rng.U(-0.05, 1.0) * h;
     const float v = static_cast<float>(rng.U() < 0.5 ? rng.U(0.05, 0.3) : rng.U(0.7, 0.95));
-    if (rng.U() < 0.7) c.FillRect(x, y, x + sx, y + sy, v);
-    else c.FrameRect(x, y, x + sx, y + sy, rng.U(0.008, 0.025) * tpm, v);
+    if (rng.U() < 0.7)
+      c.FillRect(x, y, x + sx, y + sy, v);
+    else
+      c.FrameRect(x, y, x + sx, y + sy, rng.U(0.008, 0.025) * tpm, v);
   }
   for (int i = 0; i < n_small; ++i) {
     const double s = rng.U(0.015, 0.06) * tpm;

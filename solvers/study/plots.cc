@@ -48,7 +48,8 @@ Status WritePlotIndex(const SweepConfig& c, const std::string& out_dir, const st
       const RunResult& r = *first[col];
       const fs::path run = fs::path(out_dir) / r.rel_dir;
       nlohmann::json jr = {{"column", r.column}, {"trial", r.trial}, {"failed", r.failed}};
-      if (fs::exists(run / "trajectory_aligned.txt", ec)) jr["trajectory"] = fs::absolute(run / "trajectory_aligned.txt").string();
+      if (fs::exists(run / "trajectory_aligned.txt", ec))
+        jr["trajectory"] = fs::absolute(run / "trajectory_aligned.txt").string();
       if (fs::exists(run / "frames.csv", ec)) jr["frames_csv"] = fs::absolute(run / "frames.csv").string();
       if (r.lambda_known) jr["lambda_th"] = r.lambda_th;
       if (r.evaluated) jr["ate_cm"] = 100 * r.errors.ate_rmse_m;

@@ -18,8 +18,9 @@ namespace evtrack {
 
 // gts: ground truth per sequence name (same order as config.sequences; an
 // empty trajectory skips that sequence's pose plot).
-Status WritePlotIndex(const SweepConfig& config, const std::string& out_dir, const std::vector<RunResult>& results,
-                      const std::vector<Trajectory>& gts, std::string* index_path);
+Status WritePlotIndex(const SweepConfig& config, const std::string& out_dir,
+                      const std::vector<RunResult>& results, const std::vector<Trajectory>& gts,
+                      std::string* index_path);
 
 // Runs `python script OUT/plots/index.json`. Returns the exit code; the
 // script exits 77 when matplotlib is missing (the caller says so and goes on).

@@ -85,7 +85,8 @@ Status ReadFrameStats(const std::string& path, FrameStats* out) {
   for (size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
   auto idx = [&](const char* name) -> long { return col.count(name) ? static_cast<long>(col[name]) : -1; };
   const long c_rep = idx("representation"), c_it = idx("iterations"), c_ts = idx("ts_build_ms"),
-             c_em = idx("em_build_ms"), c_deg = idx("degeneracy_ms"), c_solve = idx("solve_ms"), c_lost = idx("lost");
+             c_em = idx("em_build_ms"), c_deg = idx("degeneracy_ms"), c_solve = idx("solve_ms"),
+             c_lost = idx("lost");
   FrameStats s;
   int line_no = 1;
   while (std::getline(f, line)) {
@@ -102,8 +103,9 @@ Status ReadFrameStats(const std::string& path, FrameStats* out) {
         return Status::Ok();
       }
       if (!ToDouble(cells[static_cast<size_t>(c)], v))
-        return Status::Error(path + ":" + std::to_string(line_no) + ": column '" + header[static_cast<size_t>(c)] +
-                             "': not a number: '" + cells[static_cast<size_t>(c)] + "'");
+        return Status::Error(path + ":" + std::to_string(line_no) + ": column '" +
+                             header[static_cast<size_t>(c)] + "': not a number: '" +
+                             cells[static_cast<size_t>(c)] + "'");
       return Status::Ok();
     };
     double it, ts, em, deg, solve, lost;
@@ -280,9 +282,9 @@ Status JudgeRun(const std::string& run_dir, const Trajectory& gt, const Trajecto
     r->errors = e;
     r->errors.matches.clear();
     r->errors.ate_per_pose_m.clear();
-    EVTRACK_RETURN_IF_ERROR(WriteTum(run_dir + "/trajectory_aligned.txt", ApplyAlignment(est, e.alignment),
-                                     std::string("estimate under the ATE alignment (") +
-                                         AlignmentMethodName(eval.align) + ")"));
+    EVTRACK_RETURN_IF_ERROR(
+        WriteTum(run_dir + "/trajectory_aligned.txt", ApplyAlignment(est, e.alignment),
+                 std::string("estimate under the ATE alignment (") + AlignmentMethodName(eval.align) + ")"));
   }
   if (r->stats.frames > 0) {
     const double lost = static_cast<double>(r->stats.lost_frames) / static_cast<double>(r->stats.frames);

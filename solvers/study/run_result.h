@@ -10,10 +10,9 @@
 //   run.json        frames, lost_frames, realtime_factor, tracker_ms_mean,
 //                   iterations_mean, ... (optional: frames.csv is the fallback)
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/eval/trajectory_error.h"
 #include "core/status.h"
@@ -46,12 +45,12 @@ struct Accumulator {
 struct FrameStats {
   int64_t frames = 0;
   int64_t lost_frames = 0;
-  int64_t em_frames = 0;  // frames tracked on the EM
-  Accumulator solve_ms;      // every frame: the tracker's optimisation time
-  Accumulator frame_ms;      // every frame: ts + em build + degeneracy + solve
-  Accumulator ts_build_ms;   // frames where a TS was built (> 0)
-  Accumulator em_build_ms;   // frames where an EM was built (> 0)
-  Accumulator degeneracy_ms; // frames where the check ran (> 0)
+  int64_t em_frames = 0;      // frames tracked on the EM
+  Accumulator solve_ms;       // every frame: the tracker's optimisation time
+  Accumulator frame_ms;       // every frame: ts + em build + degeneracy + solve
+  Accumulator ts_build_ms;    // frames where a TS was built (> 0)
+  Accumulator em_build_ms;    // frames where an EM was built (> 0)
+  Accumulator degeneracy_ms;  // frames where the check ran (> 0)
   Accumulator iterations;
 };
 
@@ -62,20 +61,20 @@ struct RunResult {
   // identity
   std::string sequence, variant, column;
   bool has_lambda = false;
-  double lambda_th = 0;   // the lambda axis value, or the effective config's threshold if known
+  double lambda_th = 0;  // the lambda axis value, or the effective config's threshold if known
   bool lambda_known = false;
   int trial = 0;
   int64_t seed = 0;
   std::string key;
   std::string rel_dir;
   // outcome
-  bool failed = false;          // lost > failed_lost_fraction of frames, or evaluation impossible
-  std::string failure;          // why
-  bool evaluated = false;       // ATE figures valid
-  TrajectoryErrors errors;      // (matches / per-pose vectors are not stored)
+  bool failed = false;      // lost > failed_lost_fraction of frames, or evaluation impossible
+  std::string failure;      // why
+  bool evaluated = false;   // ATE figures valid
+  TrajectoryErrors errors;  // (matches / per-pose vectors are not stored)
   FrameStats stats;
-  double realtime_factor = 0;   // from run.json (0 if absent)
-  double wall_s = 0;            // the run's wall-clock time
+  double realtime_factor = 0;  // from run.json (0 if absent)
+  double wall_s = 0;           // the run's wall-clock time
 
   nlohmann::json ToJson() const;
   static Status FromJson(const nlohmann::json& j, RunResult* out);

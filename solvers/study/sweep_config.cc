@@ -17,10 +17,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string ResolvePath(const std::string& p, const std::string& sweep_file, const std::vector<std::string>& roots) {
+std::string ResolvePath(const std::string& p, const std::string& sweep_file,
+                        const std::vector<std::string>& roots) {
   if (p.empty() || fs::path(p).is_absolute()) return p;
   std::vector<fs::path> candidates;
-  if (!sweep_file.empty() && sweep_file[0] != '<') candidates.push_back(fs::path(sweep_file).parent_path() / p);
+  if (!sweep_file.empty() && sweep_file[0] != '<')
+    candidates.push_back(fs::path(sweep_file).parent_path() / p);
   candidates.push_back(fs::current_path() / p);
   for (const std::string& r : roots) candidates.push_back(fs::path(r) / p);
   for (const fs::path& c : candidates) {
@@ -61,7 +63,8 @@ SweepConfig Parse(YamlReader r, const std::vector<std::string>& roots) {
   r.Ignore("sequences");
   const YAML::Node seqs = r.node()["sequences"];
   if (!seqs.IsDefined() || !seqs.IsSequence() || seqs.size() == 0)
-    r.Fail("sequences", "must be a non-empty list of sequence names, paths or {name, input, groundtruth} maps");
+    r.Fail("sequences",
+           "must be a non-empty list of sequence names, paths or {name, input, groundtruth} maps");
   for (size_t i = 0; i < seqs.size(); ++i) {
     const std::string key = "sequences[" + std::to_string(i) + "]";
     SweepSequence s;
@@ -198,7 +201,8 @@ bool SweepConfig::LambdaAppliesTo(const std::string& variant) const {
   return false;
 }
 
-void SetYamlPath(YAML::Node root, const std::string& dotted_key, const YAML::Node& value, const std::string& where) {
+void SetYamlPath(YAML::Node root, const std::string& dotted_key, const YAML::Node& value,
+                 const std::string& where) {
   std::vector<std::string> parts;
   std::stringstream ss(dotted_key);
   std::string p;
@@ -214,7 +218,8 @@ void SetYamlPath(YAML::Node root, const std::string& dotted_key, const YAML::Nod
       node[parts[i]] = YAML::Node(YAML::NodeType::Map);
       child = node[parts[i]];
     } else if (!child.IsMap()) {
-      throw Error(where + ": override key '" + dotted_key + "': '" + parts[i] + "' is not a map in the tracker config");
+      throw Error(where + ": override key '" + dotted_key + "': '" + parts[i] +
+                  "' is not a map in the tracker config");
     }
     node.reset(child);
   }
@@ -237,8 +242,8 @@ YAML::Node GetYamlPath(const YAML::Node& root, const std::string& dotted_key) {
 std::string SafeLabel(const std::string& s) {
   std::string out = s;
   for (char& ch : out) {
-    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '.' ||
-                    ch == '_' || ch == '-' || ch == '=' || ch == '@';
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
+                    ch == '.' || ch == '_' || ch == '-' || ch == '=' || ch == '@';
     if (!ok) ch = '_';
   }
   if (out.empty() || out == "." || out == "..") out = "_" + out;
@@ -265,14 +270,14 @@ std::vector<SweepJob> ExpandJobs(const SweepConfig& c) {
       try {
         base = YAML::LoadFile(v.config_path);
       } catch (const YAML::Exception& e) {
-        throw Error(v.config_path + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+        throw Error(v.config_path + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " +
+                    e.msg);
       }
       if (base.IsNull()) base = YAML::Node(YAML::NodeType::Map);
       if (!base.IsMap()) throw Error(v.config_path + ": expected a YAML map at the top level");
       if (v.overrides.IsDefined() && v.overrides.IsMap())
         for (const auto& kv : v.overrides)
-          SetYamlPath(base, kv.first.as<std::string>(), kv.second,
-                      c.file + ": variant '" + v.name + "'");
+          SetYamlPath(base, kv.first.as<std::string>(), kv.second, c.file + ": variant '" + v.name + "'");
       std::vector<std::pair<bool, double>> lambdas;
       if (c.LambdaAppliesTo(v.name)) {
         for (double l : c.lambda_th) lambdas.push_back({true, l});
@@ -308,8 +313,8 @@ std::vector<SweepJob> ExpandJobs(const SweepConfig& c) {
           if (j.snapshots)
             for (double t : c.snapshot_at_s) id << FormatNumberLabel(t) << ',';
           id << '\n'
-             << AlignmentMethodName(c.eval.align) << AssociationRuleName(c.eval.assoc) << c.eval.max_dt_s << ' '
-             << c.eval.rpe_delta_s << ' ' << c.eval.rpe_delta_m << ' ' << c.failed_lost_fraction;
+             << AlignmentMethodName(c.eval.align) << AssociationRuleName(c.eval.assoc) << c.eval.max_dt_s
+             << ' ' << c.eval.rpe_delta_s << ' ' << c.eval.rpe_delta_m << ' ' << c.failed_lost_fraction;
           char buf[32];
           std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(Fnv1a(id.str())));
           j.key = buf;

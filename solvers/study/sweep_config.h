@@ -28,11 +28,11 @@
 // YAML value; the run's effective config (base + overrides + lambda) is
 // written into its run folder and passed with --config. So a new comparison
 // is a new sweep file, not code. Errors name the sweep file and the key.
+#include <yaml-cpp/yaml.h>
+
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "core/eval/trajectory_error.h"
 
@@ -89,9 +89,9 @@ struct SweepJob {
   double lambda_th = 0;
   int trial = 0;
   int64_t seed = 0;
-  int64_t sequence_seed = -1;  // -1: not passed
-  bool snapshots = false;      // trial 0 passes --snapshot-at
-  std::string rel_dir;         // "runs/<sequence>/<column>/trial_<k>"
+  int64_t sequence_seed = -1;    // -1: not passed
+  bool snapshots = false;        // trial 0 passes --snapshot-at
+  std::string rel_dir;           // "runs/<sequence>/<column>/trial_<k>"
   std::string effective_config;  // YAML text written as config.yaml
   std::string key;               // hash of everything that determines the run's output
 };
@@ -102,7 +102,8 @@ std::vector<SweepJob> ExpandJobs(const SweepConfig& config);
 
 // Sets a dotted key path in a YAML map, creating intermediate maps; throws
 // Error (naming `where` and the key) if an intermediate node is not a map.
-void SetYamlPath(YAML::Node root, const std::string& dotted_key, const YAML::Node& value, const std::string& where);
+void SetYamlPath(YAML::Node root, const std::string& dotted_key, const YAML::Node& value,
+                 const std::string& where);
 // Value at a dotted path, or an undefined/null node.
 YAML::Node GetYamlPath(const YAML::Node& root, const std::string& dotted_key);
 

@@ -85,8 +85,8 @@ Status StartAttempt(const SweepConfig& c, const SweepRunOptions& o, const SweepJ
   fs::create_directories(a->tmp, ec);
   if (ec) return Status::Error(a->tmp.string() + ": cannot create folder: " + ec.message());
   std::ofstream cfg(a->tmp / "config.yaml");
-  cfg << "# effective tracker config of sweep '" << c.name << "', " << j.column << ", " << j.sequence << ", trial "
-      << j.trial << "\n"
+  cfg << "# effective tracker config of sweep '" << c.name << "', " << j.column << ", " << j.sequence
+      << ", trial " << j.trial << "\n"
       << j.effective_config;
   cfg.close();
   if (!cfg) return Status::Error((a->tmp / "config.yaml").string() + ": cannot write");
@@ -132,7 +132,8 @@ bool FinishAttempt(const SweepConfig& c, const SweepRunOptions& o, const Attempt
   std::error_code ec;
   const std::string log = (a.tmp / "log.txt").string();
   auto fail = [&](const std::string& why) {
-    const fs::path failed = fs::path(o.out_dir) / "failed" / fs::path(a.job.rel_dir).lexically_relative("runs");
+    const fs::path failed =
+        fs::path(o.out_dir) / "failed" / fs::path(a.job.rel_dir).lexically_relative("runs");
     fs::remove_all(failed, ec);
     fs::create_directories(failed.parent_path(), ec);
     fs::rename(a.tmp, failed, ec);
@@ -182,7 +183,8 @@ Status DefaultGroundTruthLoader(const SweepConfig& c, const SweepSequence& s, in
   std::unique_ptr<Sequence> seq;
   EVTRACK_RETURN_IF_ERROR(OpenSequence(s.input, opts, &seq));
   if (!seq->groundtruth())
-    return Status::Error(s.input + ": the sequence has no ground truth (give 'groundtruth:' in the sweep file)");
+    return Status::Error(s.input +
+                         ": the sequence has no ground truth (give 'groundtruth:' in the sweep file)");
   *gt = *seq->groundtruth();
   return Status::Ok();
 }
@@ -309,8 +311,8 @@ Status RunSweep(const SweepConfig& c, const SweepRunOptions& o, SweepSummary* su
       if (s.ok()) s = SpawnProcess(argv, (a.tmp / "log.txt").string(), &pid);
       if (!s.ok()) {
         ++sum.errors;
-        sum.error_messages.push_back(j.sequence + " / " + j.column + " / trial " + std::to_string(j.trial) + ": " +
-                                     s.message());
+        sum.error_messages.push_back(j.sequence + " / " + j.column + " / trial " + std::to_string(j.trial) +
+                                     ": " + s.message());
         ++done;
         continue;
       }
@@ -342,7 +344,8 @@ Status RunSweep(const SweepConfig& c, const SweepRunOptions& o, SweepSummary* su
     } else {
       ++sum.errors;
       sum.error_messages.push_back(error);
-      if (o.progress && !tty) std::fprintf(stderr, "[%zu/%zu] ERROR %s\n", done, pending.size(), error.c_str());
+      if (o.progress && !tty)
+        std::fprintf(stderr, "[%zu/%zu] ERROR %s\n", done, pending.size(), error.c_str());
     }
     bar.Update(static_cast<int64_t>(done));
   }
@@ -357,8 +360,8 @@ Status RunSingleJob(const SweepConfig& c, const SweepRunOptions& o, size_t job_i
   if (!o.Check(&why)) return Status::Error(why);
   const std::vector<SweepJob> jobs = ExpandJobs(c);
   if (job_index >= jobs.size())
-    return Status::Error("--job " + std::to_string(job_index) + ": the sweep has " + std::to_string(jobs.size()) +
-                         " jobs (0.." + std::to_string(jobs.size() - 1) + ")");
+    return Status::Error("--job " + std::to_string(job_index) + ": the sweep has " +
+                         std::to_string(jobs.size()) + " jobs (0.." + std::to_string(jobs.size() - 1) + ")");
   const SweepJob& j = jobs[job_index];
   if (IsJobDone(o.out_dir, j, result)) return Status::Ok();
   ValidateConfigs(o, {j});
@@ -379,8 +382,8 @@ Status CollectResults(const SweepConfig& c, const std::string& out_dir, std::vec
   return CollectResults(ExpandJobs(c), out_dir, results, missing);
 }
 
-Status CollectResults(const std::vector<SweepJob>& jobs, const std::string& out_dir, std::vector<RunResult>* results,
-                      size_t* missing) {
+Status CollectResults(const std::vector<SweepJob>& jobs, const std::string& out_dir,
+                      std::vector<RunResult>* results, size_t* missing) {
   results->clear();
   *missing = 0;
   for (const SweepJob& j : jobs) {
@@ -419,7 +422,8 @@ Status EmitJobs(const SweepConfig& c, const std::string& out_dir, const std::vec
      << ShellQuote(argv) << " --job \"${SLURM_ARRAY_TASK_ID}\"\n";
   EVTRACK_RETURN_IF_ERROR(WriteFileAtomic(out_dir + "/slurm.sh", sh.str()));
   std::error_code ec;
-  fs::permissions(out_dir + "/slurm.sh", fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
+  fs::permissions(out_dir + "/slurm.sh", fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add,
+                  ec);
   *count = jobs.size();
   return Status::Ok();
 }

@@ -33,8 +33,8 @@ namespace evtrack {
 // sweep's dataset/duration/sequence seed, or the sequence's groundtruth file).
 using GroundTruthLoader =
     std::function<Status(const SweepConfig&, const SweepSequence&, int64_t sequence_seed, Trajectory*)>;
-Status DefaultGroundTruthLoader(const SweepConfig& config, const SweepSequence& sequence, int64_t sequence_seed,
-                                Trajectory* gt);
+Status DefaultGroundTruthLoader(const SweepConfig& config, const SweepSequence& sequence,
+                                int64_t sequence_seed, Trajectory* gt);
 
 struct SweepRunOptions {
   std::string out_dir;
@@ -60,8 +60,8 @@ struct SweepSummary {
 };
 
 // The argv of one run (tracker_command + the track CLI contract).
-std::vector<std::string> TrackCommand(const SweepConfig& config, const SweepRunOptions& options, const SweepJob& job,
-                                      const std::string& run_dir);
+std::vector<std::string> TrackCommand(const SweepConfig& config, const SweepRunOptions& options,
+                                      const SweepJob& job, const std::string& run_dir);
 
 // True if OUT/<job.rel_dir>/result.json exists with job.key.
 bool IsJobDone(const std::string& out_dir, const SweepJob& job, RunResult* result = nullptr);
@@ -72,20 +72,21 @@ bool IsJobDone(const std::string& out_dir, const SweepJob& job, RunResult* resul
 Status RunSweep(const SweepConfig& config, const SweepRunOptions& options, SweepSummary* summary);
 
 // Runs one job in this process's child (for job lists / Slurm arrays).
-Status RunSingleJob(const SweepConfig& config, const SweepRunOptions& options, size_t job_index, RunResult* result);
+Status RunSingleJob(const SweepConfig& config, const SweepRunOptions& options, size_t job_index,
+                    RunResult* result);
 
 // Results of every finished job (in job order); *missing = jobs without one.
 Status CollectResults(const SweepConfig& config, const std::string& out_dir, std::vector<RunResult>* results,
                       size_t* missing);
 // The same over a given job list (e.g. SweepSummary::jobs).
-Status CollectResults(const std::vector<SweepJob>& jobs, const std::string& out_dir, std::vector<RunResult>* results,
-                      size_t* missing);
+Status CollectResults(const std::vector<SweepJob>& jobs, const std::string& out_dir,
+                      std::vector<RunResult>* results, size_t* missing);
 
 // Writes OUT/jobs.txt (one shell command per job: `parallel -j N < jobs.txt`)
 // and OUT/slurm.sh (an sbatch array script). `sweep_command` is the prefix of
 // a single-job command, e.g. {"/abs/evtrack", "sweep", "--config", "/abs/x.yaml",
 // "--out", "/abs/OUT"}; " --job <i>" is appended.
-Status EmitJobs(const SweepConfig& config, const std::string& out_dir, const std::vector<std::string>& sweep_command,
-                size_t* count);
+Status EmitJobs(const SweepConfig& config, const std::string& out_dir,
+                const std::vector<std::string>& sweep_command, size_t* count);
 
 }  // namespace evtrack

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <functional>
+#include <map>
 #include <sstream>
 
 namespace evtrack {
@@ -38,7 +38,8 @@ std::string CellText(const AteCell& c, bool bold) {
     s = "failed";
   }
   if (c.failed > 0) s += " (" + std::to_string(c.failed) + " failed)";
-  if (c.finished < c.trials) s += " [" + std::to_string(c.finished) + "/" + std::to_string(c.trials) + " runs]";
+  if (c.finished < c.trials)
+    s += " [" + std::to_string(c.finished) + "/" + std::to_string(c.trials) + " runs]";
   return s;
 }
 
@@ -154,9 +155,11 @@ SweepTables BuildTables(const SweepConfig& config, const std::vector<RunResult>&
     std::ostringstream md;
     md << "# Mean ATE [cm], sweep '" << config.name << "'\n\n"
        << "Translation RMSE after " << AlignmentMethodName(config.eval.align) << " alignment ("
-       << AssociationRuleName(config.eval.assoc) << " association, max-dt " << FormatNumberLabel(config.eval.max_dt_s)
-       << " s), mean over " << config.trials << " trial(s). The two lowest per row in bold.\n"
-       << "\"(k failed)\": trials that lost more than " << FormatNumberLabel(100 * config.failed_lost_fraction)
+       << AssociationRuleName(config.eval.assoc) << " association, max-dt "
+       << FormatNumberLabel(config.eval.max_dt_s) << " s), mean over " << config.trials
+       << " trial(s). The two lowest per row in bold.\n"
+       << "\"(k failed)\": trials that lost more than "
+       << FormatNumberLabel(100 * config.failed_lost_fraction)
        << "% of their frames (or gave no evaluable trajectory): counted, not averaged.\n\n";
     std::vector<std::string> head = {"Sequence"};
     head.insert(head.end(), t.columns.begin(), t.columns.end());
@@ -174,15 +177,16 @@ SweepTables BuildTables(const SweepConfig& config, const std::vector<RunResult>&
   // table_ate.csv
   {
     std::ostringstream csv;
-    csv << "sequence,column,trials,finished,failed_trials,ate_mean_cm,ate_std_cm,ate_median_cm,lost_frames_mean,"
+    csv << "sequence,column,trials,finished,failed_trials,ate_mean_cm,ate_std_cm,ate_median_cm,lost_frames_"
+           "mean,"
            "rpe_trans_mean_cm,rot_rmse_mean_deg\n";
     for (size_t i = 0; i < t.rows.size(); ++i)
       for (size_t j = 0; j < t.columns.size(); ++j) {
         const AteCell& c = t.cells[i][j];
         const std::optional<double> m = c.Mean();
-        csv << CsvCell(t.rows[i]) << ',' << CsvCell(t.columns[j]) << ',' << c.trials << ',' << c.finished << ','
-            << c.failed << ',' << (m ? Fmt("%.4f", *m) : "") << ',' << (m ? Fmt("%.4f", c.Std()) : "") << ','
-            << (m ? Fmt("%.4f", c.Median()) : "") << ',' << Fmt("%.2f", c.lost_frames_mean) << ','
+        csv << CsvCell(t.rows[i]) << ',' << CsvCell(t.columns[j]) << ',' << c.trials << ',' << c.finished
+            << ',' << c.failed << ',' << (m ? Fmt("%.4f", *m) : "") << ',' << (m ? Fmt("%.4f", c.Std()) : "")
+            << ',' << (m ? Fmt("%.4f", c.Median()) : "") << ',' << Fmt("%.2f", c.lost_frames_mean) << ','
             << (m ? Fmt("%.4f", c.rpe_trans_cm_mean) : "") << ',' << (m ? Fmt("%.4f", c.rot_deg_mean) : "")
             << '\n';
       }
@@ -192,7 +196,8 @@ SweepTables BuildTables(const SweepConfig& config, const std::vector<RunResult>&
   if (!config.lambda_th.empty()) {
     std::ostringstream md;
     md << "# Mean ATE [cm] for different lambda_th, sweep '" << config.name << "'\n\n"
-       << "Mean over " << config.trials << " trial(s); the two lowest per row in bold; the last row counts the bold\n"
+       << "Mean over " << config.trials
+       << " trial(s); the two lowest per row in bold; the last row counts the bold\n"
        << "cells of each column (\"count of the best score\").\n";
     for (const SweepVariant& v : config.variants) {
       if (!config.LambdaAppliesTo(v.name)) continue;
@@ -218,7 +223,8 @@ SweepTables BuildTables(const SweepConfig& config, const std::vector<RunResult>&
       }
       const int best = count.empty() ? 0 : *std::max_element(count.begin(), count.end());
       std::vector<std::string> row = {"Count of best score"};
-      for (int n : count) row.push_back(n == best && best > 0 ? "**" + std::to_string(n) + "**" : std::to_string(n));
+      for (int n : count)
+        row.push_back(n == best && best > 0 ? "**" + std::to_string(n) + "**" : std::to_string(n));
       md << MdRow(row);
     }
     t.lambda_md = md.str();
@@ -228,7 +234,8 @@ SweepTables BuildTables(const SweepConfig& config, const std::vector<RunResult>&
     std::ostringstream md;
     md << "# Per-frame computation time [ms], sweep '" << config.name << "'\n\n"
        << "Mean +- sample std over every frame of every finished run. tracker = point sampling + problem\n"
-       << "construction + Ceres solve; TS / EM creation and the degeneracy check over the frames where they ran;\n"
+       << "construction + Ceres solve; TS / EM creation and the degeneracy check over the frames where they "
+          "ran;\n"
        << "frame = all of these.\n\n";
     std::vector<std::string> head = {"Time [ms]"};
     head.insert(head.end(), t.columns.begin(), t.columns.end());
@@ -271,7 +278,8 @@ Status WriteTables(const SweepTables& t, const std::string& out_dir) {
   EVTRACK_RETURN_IF_ERROR(WriteFileAtomic(out_dir + "/table_ate.md", t.ate_md));
   EVTRACK_RETURN_IF_ERROR(WriteFileAtomic(out_dir + "/table_ate.csv", t.ate_csv));
   EVTRACK_RETURN_IF_ERROR(WriteFileAtomic(out_dir + "/table_time.md", t.time_md));
-  if (!t.lambda_md.empty()) EVTRACK_RETURN_IF_ERROR(WriteFileAtomic(out_dir + "/table_lambda.md", t.lambda_md));
+  if (!t.lambda_md.empty())
+    EVTRACK_RETURN_IF_ERROR(WriteFileAtomic(out_dir + "/table_lambda.md", t.lambda_md));
   return Status::Ok();
 }
 

@@ -39,9 +39,9 @@ struct AteCell {
 };
 
 struct SweepTables {
-  std::vector<std::string> rows;     // sequences
-  std::vector<std::string> columns;  // columns in job order
-  std::vector<std::vector<AteCell>> cells;  // [row][column]
+  std::vector<std::string> rows;                    // sequences
+  std::vector<std::string> columns;                 // columns in job order
+  std::vector<std::vector<AteCell>> cells;          // [row][column]
   std::string ate_md, ate_csv, lambda_md, time_md;  // lambda_md empty without a lambda axis
 };
 

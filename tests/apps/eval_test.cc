@@ -1,12 +1,11 @@
 // `evtrack eval` end to end: JSON keys and values on known inputs, refusals.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "core/io/tum.h"
@@ -45,7 +44,8 @@ Trajectory Line(double speed, int64_t t_offset_ns = 0) {
   for (int i = 0; i <= 300; ++i) {
     const double s = 0.01 * i;
     t.Append(50 * kNsPerSec + i * 10 * kNsPerMs + t_offset_ns,
-             SE3(ExpSO3(Eigen::Vector3d(0.0, 0.0, 0.3 * s)), Eigen::Vector3d(speed * s, 0.2 * std::sin(3 * s), 0)));
+             SE3(ExpSO3(Eigen::Vector3d(0.0, 0.0, 0.3 * s)),
+                 Eigen::Vector3d(speed * s, 0.2 * std::sin(3 * s), 0)));
   }
   return t;
 }
@@ -63,8 +63,8 @@ TEST(AppsEval, JsonKeysAndValuesOnARigidOffset) {
   CmdResult r = RunCmd(kBin + " eval --gt " + gt + " --est " + est + " --json");
   ASSERT_EQ(r.code, 0) << r.out;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  for (const char* k : {"matched_poses", "ate_rmse_m", "ate_mean_m", "ate_median_m", "ate_max_m", "rot_rmse_deg",
-                        "rpe_trans_rmse_m", "rpe_rot_rmse_deg"})
+  for (const char* k : {"matched_poses", "ate_rmse_m", "ate_mean_m", "ate_median_m", "ate_max_m",
+                        "rot_rmse_deg", "rpe_trans_rmse_m", "rpe_rot_rmse_deg"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["matched_poses"].get<int>(), 301);
   EXPECT_NEAR(j["ate_rmse_m"].get<double>(), 0, 1e-6);  // TUM keeps 9 decimals

@@ -1,11 +1,10 @@
 // `evtrack simulate` and `evtrack info` on its output, end to end.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 namespace evtrack {
@@ -40,8 +39,8 @@ std::string Dir(const std::string& tag) {
 
 TEST(AppsSimulate, WritesASequenceThatInfoSummarises) {
   const std::string out = Dir("ok");
-  const Result r =
-      Shell(kBin + " simulate --sequence simu_office_planar --out " + out + " --duration 0.1 --seed 2 --json");
+  const Result r = Shell(kBin + " simulate --sequence simu_office_planar --out " + out +
+                         " --duration 0.1 --seed 2 --json");
   ASSERT_EQ(r.code, 0) << r.out;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["sequence"], "simu_office_planar");
@@ -62,7 +61,8 @@ TEST(AppsSimulate, WritesASequenceThatInfoSummarises) {
   EXPECT_EQ(k["events"]["positive"].get<uint64_t>() + k["events"]["negative"].get<uint64_t>(), left + right);
   EXPECT_EQ(k["groundtruth_poses"], 21);  // 0.1 s at 200 Hz, both ends
   // Text summary names the per-camera counts and the rate.
-  const Result text = Shell(kBin + " simulate --sequence simu_office_planar --out " + out + " --duration 0.05");
+  const Result text =
+      Shell(kBin + " simulate --sequence simu_office_planar --out " + out + " --duration 0.05");
   ASSERT_EQ(text.code, 0);
   EXPECT_THAT(text.out, HasSubstr("events left:"));
   EXPECT_THAT(text.out, HasSubstr("ev/s"));
@@ -92,7 +92,11 @@ TEST(AppsSimulate, BadArgumentsGiveClearErrors) {
   EXPECT_THAT(r.out, HasSubstr("--seed"));
   // A non-empty folder that is not a sequence is not overwritten.
   std::filesystem::create_directories(out);
-  { FILE* f = std::fopen((out + "/precious.txt").c_str(), "w"); std::fputs("x", f); std::fclose(f); }
+  {
+    FILE* f = std::fopen((out + "/precious.txt").c_str(), "w");
+    std::fputs("x", f);
+    std::fclose(f);
+  }
   r = Shell(kBin + " simulate --sequence simu_office_planar --out " + out + " --duration 0.05", true);
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.out, HasSubstr("refusing"));

@@ -1,14 +1,13 @@
 // `evtrack sweep` end to end: with a fake tracker (CLI, tables, plots, resume,
 // job lists, collect) and with the real `evtrack track` on a short built-in
 // sequence.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "tests/solvers/study_test_util.h"
@@ -50,11 +49,13 @@ TEST(AppsSweep, FakeTrackerSweepWritesTablesPlotsAndResumes) {
   setenv("FAKE_TRACK_CALLS", calls.c_str(), 1);
   WriteText(d + "/a.yaml", "noise: 0.01\n");
   WriteText(d + "/tsem.yaml", "policy:\n  name: tsem\n  lambda_threshold: 31\n");
-  WriteText(d + "/sweep.yaml", "name: fake\ntrials: 2\nsnapshot_at_s: [0.5]\nsequences:\n  - {name: seqA, input: " + gt +
-                                   ", groundtruth: " + gt +
-                                   "}\nvariants:\n  - {name: A, config: a.yaml}\n  - {name: TSEM, config: tsem.yaml}\n");
+  WriteText(d + "/sweep.yaml",
+            "name: fake\ntrials: 2\nsnapshot_at_s: [0.5]\nsequences:\n  - {name: seqA, input: " + gt +
+                ", groundtruth: " + gt +
+                "}\nvariants:\n  - {name: A, config: a.yaml}\n  - {name: TSEM, config: tsem.yaml}\n");
   const std::string out = d + "/out";
-  const std::string sweep = kBin + " sweep --config " + d + "/sweep.yaml --out " + out + " --tracker '/bin/sh " + fake + "'";
+  const std::string sweep =
+      kBin + " sweep --config " + d + "/sweep.yaml --out " + out + " --tracker '/bin/sh " + fake + "'";
   CmdResult r = RunCmd(sweep + " --jobs 2");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("4 runs, 0 already finished, 4 run now, 0 errors"));
@@ -69,7 +70,9 @@ TEST(AppsSweep, FakeTrackerSweepWritesTablesPlotsAndResumes) {
     EXPECT_TRUE(fs::exists(out + "/plots/seqA_snapshots.png"));
     EXPECT_GT(fs::file_size(out + "/plots/seqA_pose.png"), 10000u);
   } else {
-    std::printf("[  NOTE    ] /usr/bin/python3 has no matplotlib: plot files not checked (scripts/setup installs it)\n");
+    std::printf(
+        "[  NOTE    ] /usr/bin/python3 has no matplotlib: plot files not checked (scripts/setup installs "
+        "it)\n");
     EXPECT_THAT(r.out, HasSubstr("no matplotlib"));
   }
 
@@ -106,12 +109,18 @@ TEST(AppsSweep, RealTrackerTinySweepEndToEnd) {
   // 2 variants x 1 short built-in sequence x 2 trials with `evtrack track`.
   const std::string d = FreshDir("apps_sweep_real");
   const std::string src = EVTRACK_SOURCE_DIR;
-  WriteText(d + "/tiny.yaml", "name: tiny\ntrials: 2\nduration_s: 1.0\nsequences: [simu_office_planar]\n"
-                              "variants:\n  - {name: TS, config: " + src + "/configs/trackers/ts.yaml}\n"
-                              "  - {name: EM4000, config: " + src + "/configs/trackers/em4000.yaml, "
-                              "overrides: {tracker.max_iterations: 5}}\n");
+  WriteText(d + "/tiny.yaml",
+            "name: tiny\ntrials: 2\nduration_s: 1.0\nsequences: [simu_office_planar]\n"
+            "variants:\n  - {name: TS, config: " +
+                src +
+                "/configs/trackers/ts.yaml}\n"
+                "  - {name: EM4000, config: " +
+                src +
+                "/configs/trackers/em4000.yaml, "
+                "overrides: {tracker.max_iterations: 5}}\n");
   const std::string out = d + "/out";
-  CmdResult r = RunCmd(kBin + " sweep --config " + d + "/tiny.yaml --out " + out + " --jobs 2 --noplots", true);
+  CmdResult r =
+      RunCmd(kBin + " sweep --config " + d + "/tiny.yaml --out " + out + " --jobs 2 --noplots", true);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("| Sequence | TS | EM4000 |"));
   EXPECT_THAT(r.out, HasSubstr("| simu_office_planar |"));
@@ -129,7 +138,8 @@ TEST(AppsSweep, RealTrackerTinySweepEndToEnd) {
     }
   EXPECT_EQ(runs, 4);
   // The override reached the tracker: its effective config says so.
-  EXPECT_THAT(ReadAll(out + "/runs/simu_office_planar/EM4000/trial_0/config.yaml"), HasSubstr("max_iterations: 5"));
+  EXPECT_THAT(ReadAll(out + "/runs/simu_office_planar/EM4000/trial_0/config.yaml"),
+              HasSubstr("max_iterations: 5"));
   EXPECT_EQ(CountLines(out + "/table_ate.csv"), 1 + 2);
 }
 

@@ -119,30 +119,50 @@ TEST(TrackCli, SameSeedGivesTheSameTrajectoryByteForByte) {
 TEST(TrackCli, LostFramesAreRecordedNotWrittenAndTrackingResumesAtTheNextMapRefresh) {
   const std::string out = Dir("lost");
   fs::create_directories(out);
-  // Every solve moves more than 0.01 mm: each attempt is an implausible jump.
+  // Any solve that moves the pose at all is an implausible jump. Only a solve
+  // whose every LM step was rejected (cost unchanged, pose unchanged) passes.
   std::ifstream in(kCfg + "ts.yaml");
   std::stringstream cfg;
   std::string line;
   while (std::getline(in, line))
-    cfg << (line.find("max_jump_m:") != std::string::npos ? "  max_jump_m: 0.00001" : line) << "\n";
+    cfg << (line.find("max_jump_m:") != std::string::npos     ? "  max_jump_m: 0.000000001"
+            : line.find("max_jump_deg:") != std::string::npos ? "  max_jump_deg: 0.000000001"
+                                                              : line)
+        << "\n";
   std::ofstream(out + "/lost.yaml") << cfg.str();
   const CliResult r = Track("--config " + out + "/lost.yaml --duration 1 --end 0.5 --out " + out + "/o");
   ASSERT_EQ(r.code, 0) << r.out;
   const nlohmann::json j = nlohmann::json::parse(Slurp(out + "/o/run.json"));
-  EXPECT_EQ(j["lost_frames"], j["frames"]);
-  EXPECT_EQ(j["tracked_frames"], 0);
+  const int frames = j["frames"], lost = j["lost_frames"], tracked = j["tracked_frames"];
+  EXPECT_EQ(lost + tracked, frames);
   std::ifstream csv(out + "/o/frames.csv");
   std::getline(csv, line);
-  int attempts = 0, waiting = 0;
+  int jumps = 0, waiting = 0, unmoved = 0;
   while (std::getline(csv, line)) {
-    if (line.find("implausible jump") != std::string::npos) ++attempts;
+    if (line.find("implausible jump") != std::string::npos) ++jumps;
     if (line.find("waiting for a map refresh") != std::string::npos) ++waiting;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    ASSERT_GE(f.size(), 19u) << line;
+    if (f[18] == "0") {  // tracked: must be a solve that did not move
+      EXPECT_EQ(f[7], f[8]) << "a tracked frame moved the pose: " << line;
+      ++unmoved;
+    }
   }
+  EXPECT_EQ(unmoved, tracked);
+  EXPECT_LE(tracked, 3);
+  // Lost frames are not written to the trajectory.
+  std::ifstream traj(out + "/o/trajectory.txt");
+  int poses = 0;
+  while (std::getline(traj, line))
+    if (!line.empty() && line[0] != '#') ++poses;
+  EXPECT_EQ(poses, tracked);
   // 20 Hz map refreshes and 100 Hz frames: one new attempt per refresh,
   // the 4 frames in between wait.
-  EXPECT_GE(attempts, 8);
-  EXPECT_LE(attempts, 11);
-  EXPECT_NEAR(waiting, 4 * attempts, 5);
+  EXPECT_GE(jumps + unmoved, 8);
+  EXPECT_LE(jumps + unmoved, 11);
+  EXPECT_NEAR(waiting, 4 * jumps, 6);
 }
 
 TEST(TrackCli, BadInputsFailWithAClearMessage) {

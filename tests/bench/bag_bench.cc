@@ -86,7 +86,8 @@ BENCHMARK_CAPTURE(BM_ReadBagEvents, bz2, std::string("bz2"))->Unit(benchmark::kM
 
 void BM_DecodeEventArray(benchmark::State& state) {
   EventStream ev;
-  for (size_t i = 0; i < kPerMessage; ++i) ev.Append(i % 346, i % 260, 1468939993000000000LL + 1000 * i, i & 1);
+  for (size_t i = 0; i < kPerMessage; ++i)
+    ev.Append(i % 346, i % 260, 1468939993000000000LL + 1000 * i, i & 1);
   std::vector<uint8_t> m;
   EncodeEventArray(RosHeader(), 346, 260, ev.All(), &m);
   EventStream out;

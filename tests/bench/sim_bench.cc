@@ -53,8 +53,12 @@ void BM_Office6dofOneSecond(benchmark::State& state) {
   for (auto _ : state) {
     Simulator sim(scene, *motion, o);
     SimulationSummary sum;
-    sim.Run([&](CameraSide, const EventStream& c) { events += c.size(); return Status::Ok(); },
-            [](int64_t, const float*) { return Status::Ok(); }, "bench", &sum);
+    sim.Run(
+        [&](CameraSide, const EventStream& c) {
+          events += c.size();
+          return Status::Ok();
+        },
+        [](int64_t, const float*) { return Status::Ok(); }, "bench", &sum);
     state.counters["steps"] = static_cast<double>(sum.steps);
   }
   state.counters["events_per_sim_s"] = benchmark::Counter(static_cast<double>(events) / state.iterations());

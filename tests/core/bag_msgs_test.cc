@@ -86,7 +86,8 @@ TEST(BagMsgs, CameraInfoFromHandWrittenBytes) {
   m.header(3, 10, 20, "cam").u32(260).u32(346).str("equidistant").u32(4);
   const double D[4] = {-0.048, 0.0113, -0.0554, 0.0215};
   for (double d : D) m.f64(d);
-  for (int i = 0; i < 9; ++i) m.f64(i == 0 ? 226.38 : i == 4 ? 226.15 : i == 2 ? 173.6 : i == 5 ? 133.7 : i == 8 ? 1 : 0);
+  for (int i = 0; i < 9; ++i)
+    m.f64(i == 0 ? 226.38 : i == 4 ? 226.15 : i == 2 ? 173.6 : i == 5 ? 133.7 : i == 8 ? 1 : 0);
   for (int i = 0; i < 9; ++i) m.f64(i % 4 == 0 ? 1.0 : 0.0);
   for (int i = 0; i < 12; ++i) m.f64(i == 0 || i == 5 ? 199.653 : i == 3 ? -19.94 : i == 10 ? 1 : 0);
   m.u32(0).u32(0).u32(0).u32(0).u32(0).u32(0).u8(0);
@@ -169,7 +170,14 @@ TEST(BagMsgs, Evt3PacketFromHandWrittenWords) {
   w.u16(0x2804);  // x=4, pol 1
 
   Bytes msg;
-  msg.header(0, 5, 0, "evt").u32(480).u32(640).u64(42).u64(0).str("evt3").u8(0).u32(static_cast<uint32_t>(w.b.size()));
+  msg.header(0, 5, 0, "evt")
+      .u32(480)
+      .u32(640)
+      .u64(42)
+      .u64(0)
+      .str("evt3")
+      .u8(0)
+      .u32(static_cast<uint32_t>(w.b.size()));
   msg.b.insert(msg.b.end(), w.b.begin(), w.b.end());
   EventPacketMsg pk;
   const Status s = DecodeEventPacket(msg.b.data(), msg.b.size(), &pk);
@@ -182,7 +190,9 @@ TEST(BagMsgs, Evt3PacketFromHandWrittenWords) {
 
   Evt3Decoder dec;
   EventStream ev;
-  ASSERT_TRUE(dec.Decode(pk.events, pk.events_size, pk.is_bigendian, pk.width, pk.height, pk.header.stamp_ns, &ev).ok());
+  ASSERT_TRUE(
+      dec.Decode(pk.events, pk.events_size, pk.is_bigendian, pk.width, pk.height, pk.header.stamp_ns, &ev)
+          .ok());
   // t_ns = 5 s (header stamp of the first packet) + (sensor_us - 4098) * 1000.
   const int64_t base = 5000000000LL;
   struct E {

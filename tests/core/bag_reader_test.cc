@@ -58,15 +58,18 @@ struct Fixture {
 };
 
 // Writes a bag with two event topics, a PoseStamped topic and an unknown type.
-Fixture WriteFixtureBag(const std::string& path, const std::string& compression, size_t chunk_threshold = 4096) {
+Fixture WriteFixtureBag(const std::string& path, const std::string& compression,
+                        size_t chunk_threshold = 4096) {
   Fixture fx;
   const int64_t t0 = 1468939993067416123LL;
   fx.left = MakeEvents(3000, t0, 1);
   fx.right = MakeEvents(2000, t0 + 77, 2);
   BagWriter w;
   EXPECT_TRUE(w.Open(path, compression, chunk_threshold).ok());
-  const uint32_t cl = w.AddConnection("/davis/left/events", "dvs_msgs/EventArray", "5e8beee5a6c107e504c2e78903c224b8");
-  const uint32_t cr = w.AddConnection("/davis/right/events", "dvs_msgs/EventArray", "5e8beee5a6c107e504c2e78903c224b8");
+  const uint32_t cl =
+      w.AddConnection("/davis/left/events", "dvs_msgs/EventArray", "5e8beee5a6c107e504c2e78903c224b8");
+  const uint32_t cr =
+      w.AddConnection("/davis/right/events", "dvs_msgs/EventArray", "5e8beee5a6c107e504c2e78903c224b8");
   const uint32_t cp = w.AddConnection("/optitrack/davis_stereo", "geometry_msgs/PoseStamped");
   const uint32_t cs = w.AddConnection("/rosout_text", "std_msgs/String");
   size_t il = 0, ir = 0;

@@ -184,17 +184,21 @@ TEST(BagSequence, CalibrationAndGroundTruthOffsetFromADatasetConfig) {
          "    image_width: 346\n    image_height: 260\n"
          "    camera_matrix: {rows: 3, cols: 3, data: [196.639, 0, 105.064, 0, 196.733, 72.4717, 0, 0, 1]}\n"
          "    distortion_model: plumb_bob\n"
-         "    distortion_coefficients: {rows: 1, cols: 4, data: [-0.336733, 0.111789, -0.00140053, -0.000459594]}\n"
+         "    distortion_coefficients: {rows: 1, cols: 4, data: [-0.336733, 0.111789, -0.00140053, "
+         "-0.000459594]}\n"
          "    rectification_matrix: {rows: 3, cols: 3, data: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n"
-         "    projection_matrix: {rows: 3, cols: 4, data: [156.925, 0, 108.167, 0, 0, 156.925, 78.4205, 0, 0, 0, 1, 0]}\n"
+         "    projection_matrix: {rows: 3, cols: 4, data: [156.925, 0, 108.167, 0, 0, 156.925, 78.4205, 0, "
+         "0, 0, 1, 0]}\n"
          "    T_right_left: {rows: 3, cols: 4, data: [1, 0, 0, -0.148, 0, 1, 0, 0, 0, 0, 1, 0]}\n"
          "  right:\n"
          "    image_width: 346\n    image_height: 260\n"
          "    camera_matrix: {rows: 3, cols: 3, data: [196.426, 0, 110.745, 0, 196.564, 88.1131, 0, 0, 1]}\n"
          "    distortion_model: plumb_bob\n"
-         "    distortion_coefficients: {rows: 1, cols: 4, data: [-0.346294, 0.12772, -0.000272051, -0.000195801]}\n"
+         "    distortion_coefficients: {rows: 1, cols: 4, data: [-0.346294, 0.12772, -0.000272051, "
+         "-0.000195801]}\n"
          "    rectification_matrix: {rows: 3, cols: 3, data: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n"
-         "    projection_matrix: {rows: 3, cols: 4, data: [156.925, 0, 108.167, -23.2327, 0, 156.925, 78.4205, 0, 0, 0, 1, 0]}\n"
+         "    projection_matrix: {rows: 3, cols: 4, data: [156.925, 0, 108.167, -23.2327, 0, 156.925, "
+         "78.4205, 0, 0, 0, 1, 0]}\n"
          "groundtruth:\n"
          "  time_offset_s: 0.25\n"
          "  T_gt_leftcam: [1, 0, 0, 0.5,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1]\n";
@@ -213,7 +217,8 @@ TEST(BagSequence, CalibrationAndGroundTruthOffsetFromADatasetConfig) {
   const StampedPose& p0 = (*seq->groundtruth())[0];
   EXPECT_EQ(p0.t_ns, w.poses[0].header.stamp_ns + 250000000LL);
   // T_world_leftcam = T_world_gt * T_gt_leftcam (x offset 0.5 in the gt frame, identity rotation at k = 0).
-  EXPECT_NEAR((p0.T_world_cam.translation() - (w.poses[0].position + Eigen::Vector3d(0.5, 0, 0))).norm(), 0, 1e-12);
+  EXPECT_NEAR((p0.T_world_cam.translation() - (w.poses[0].position + Eigen::Vector3d(0.5, 0, 0))).norm(), 0,
+              1e-12);
 
   // A config with an unknown key names the file and the key.
   {
@@ -256,7 +261,8 @@ TEST(BagSequence, Evt3EventPacketTopic) {
   std::mt19937 rng(9);
   EventStream ev;
   const int64_t t0 = 1690000000000000000LL;
-  for (int i = 0; i < 5000; ++i) ev.Append(rng() % 640, rng() % 480, t0 + 1000LL * (i * 7 + (rng() % 3)), rng() & 1);
+  for (int i = 0; i < 5000; ++i)
+    ev.Append(rng() % 640, rng() % 480, t0 + 1000LL * (i * 7 + (rng() % 3)), rng() & 1);
   ev.SortByTime();
   BagWriter bw;
   ASSERT_TRUE(bw.Open(path, "bz2").ok());
@@ -300,7 +306,8 @@ TEST(BagSequence, EventOutsideTheSensorIsAnErrorNamingTheMessage) {
   EventStream out;
   const Status s = src->ReadUntil(INT64_MAX, &out);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find(path + ": chunk at byte 4109, message at offset"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find(path + ": chunk at byte 4109, message at offset"), std::string::npos)
+      << s.message();
   EXPECT_NE(s.message().find("event 1 at (x 240, y 10) is outside the 240 x 180 sensor"), std::string::npos)
       << s.message();
   EXPECT_EQ(out.size(), 0u);  // nothing of the bad message is delivered

@@ -1,11 +1,12 @@
 // Calibration readers (ESVO YAML, Kalibr camchain, DSEC cam_to_cam.yaml) and
 // the shipped dataset configs: the published figures, the T_right_left
 // convention checked against the published rectification, and bad files.
+#include "core/io/calib_readers.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 
-#include "core/io/calib_readers.h"
 #include "core/io/dataset_config.h"
 
 namespace evtrack {
@@ -81,7 +82,8 @@ const char kCamchain[] =
     "  camera_model: pinhole\n"
     "  intrinsics: [226.38018519795807, 226.15002947047415, 173.6470807871759, 133.73271487507847]\n"
     "  distortion_model: equidistant\n"
-    "  distortion_coeffs: [-0.048031442223833355, 0.011330957517194437, -0.055378166304281135, 0.021500973881459395]\n"
+    "  distortion_coeffs: [-0.048031442223833355, 0.011330957517194437, -0.055378166304281135, "
+    "0.021500973881459395]\n"
     "  resolution: [346, 260]\n"
     "  rostopic: /davis/left/image_raw\n"
     "cam1:\n"
@@ -93,7 +95,8 @@ const char kCamchain[] =
     "  camera_model: pinhole\n"
     "  intrinsics: [226.0181418548734, 225.7869434267677, 174.5433576736815, 124.21627572590607]\n"
     "  distortion_model: equidistant\n"
-    "  distortion_coeffs: [-0.04846669832871334, 0.010092844338123635, -0.04293073765014637, 0.005194706897326005]\n"
+    "  distortion_coeffs: [-0.04846669832871334, 0.010092844338123635, -0.04293073765014637, "
+    "0.005194706897326005]\n"
     "  resolution: [346, 260]\n";
 
 TEST(CalibKalibr, CamchainWithComputedRectification) {
@@ -114,15 +117,17 @@ TEST(CalibKalibr, BadFilesNameFileAndKey) {
   const std::string p = TempPath("bad.yaml");
   std::string text = kCamchain;
   text.replace(text.find("  intrinsics: [226.38018519795807, 226.15002947047415, "),
-               std::string("  intrinsics: [226.38018519795807, 226.15002947047415, ").size(), "  intrinsics: [");
+               std::string("  intrinsics: [226.38018519795807, 226.15002947047415, ").size(),
+               "  intrinsics: [");
   std::ofstream(p) << text;
   StereoRig rig;
   Status s = ReadKalibrCamchain(p, &rig);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find(p + ": key 'cam0.intrinsics': expected [fu, fv, pu, pv]"), std::string::npos)
       << s.message();
-  std::ofstream(p) << "cam0: {intrinsics: [1, 1, 1, 1], resolution: [10, 10]}\ncam1: {intrinsics: [1, 1, 1, 1], "
-                      "resolution: [10, 10]}\n";
+  std::ofstream(p)
+      << "cam0: {intrinsics: [1, 1, 1, 1], resolution: [10, 10]}\ncam1: {intrinsics: [1, 1, 1, 1], "
+         "resolution: [10, 10]}\n";
   s = ReadKalibrCamchain(p, &rig);
   EXPECT_NE(s.message().find("cam1.T_cn_cnm1' is missing"), std::string::npos) << s.message();
   std::ofstream(p) << "cam0: [unclosed\n";
@@ -135,9 +140,12 @@ TEST(CalibKalibr, BadFilesNameFileAndKey) {
 
 TEST(CalibDsec, ComposesTheEventCameraExtrinsicsInOrder) {
   // Non-commuting rotations: T_30 = T_32 * T_21 * T_10 must be composed in this order.
-  const SE3 T10(Eigen::Matrix3d(Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitY())), Eigen::Vector3d(-0.05, 0.001, 0));
-  const SE3 T21(Eigen::Matrix3d(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX())), Eigen::Vector3d(-0.5, 0, 0.002));
-  const SE3 T32(Eigen::Matrix3d(Eigen::AngleAxisd(-0.03, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(-0.05, 0, 0));
+  const SE3 T10(Eigen::Matrix3d(Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitY())),
+                Eigen::Vector3d(-0.05, 0.001, 0));
+  const SE3 T21(Eigen::Matrix3d(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX())),
+                Eigen::Vector3d(-0.5, 0, 0.002));
+  const SE3 T32(Eigen::Matrix3d(Eigen::AngleAxisd(-0.03, Eigen::Vector3d::UnitZ())),
+                Eigen::Vector3d(-0.05, 0, 0));
   auto rows = [](const SE3& T) {
     const Eigen::Matrix4d M = T.matrix();
     std::string s = "[";
@@ -149,15 +157,16 @@ TEST(CalibDsec, ComposesTheEventCameraExtrinsicsInOrder) {
     return s + "]";
   };
   const std::string p = TempPath("cam_to_cam.yaml");
-  std::ofstream(p) << "intrinsics:\n"
-                      "  cam0: {camera_matrix: [553.469, 553.399, 346.653, 216.521], distortion_coeffs: [-0.09, 0.19, "
-                      "0.0, 0.002], distortion_model: plumb_bob, resolution: [640, 480]}\n"
-                      "  cam3: {camera_matrix: [552.1, 551.4, 314.1, 240.6], distortion_coeffs: [-0.09, 0.2, 0.0, "
-                      "0.0], distortion_model: plumb_bob, resolution: [640, 480]}\n"
-                      "  camRect0: {camera_matrix: [534.094, 534.094, 335.446, 223.233], resolution: [640, 480]}\n"
-                      "extrinsics:\n"
-                   << "  T_10: " << rows(T10) << "\n  T_21: " << rows(T21) << "\n  T_32: " << rows(T32)
-                   << "\n  R_rect0: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n  R_rect3: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n";
+  std::ofstream(p)
+      << "intrinsics:\n"
+         "  cam0: {camera_matrix: [553.469, 553.399, 346.653, 216.521], distortion_coeffs: [-0.09, 0.19, "
+         "0.0, 0.002], distortion_model: plumb_bob, resolution: [640, 480]}\n"
+         "  cam3: {camera_matrix: [552.1, 551.4, 314.1, 240.6], distortion_coeffs: [-0.09, 0.2, 0.0, "
+         "0.0], distortion_model: plumb_bob, resolution: [640, 480]}\n"
+         "  camRect0: {camera_matrix: [534.094, 534.094, 335.446, 223.233], resolution: [640, 480]}\n"
+         "extrinsics:\n"
+      << "  T_10: " << rows(T10) << "\n  T_21: " << rows(T21) << "\n  T_32: " << rows(T32)
+      << "\n  R_rect0: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n  R_rect3: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n";
   StereoRig rig;
   Status s = ReadCalibrationFile(p, "", &rig);
   ASSERT_TRUE(s.ok()) << s.message();
@@ -175,11 +184,16 @@ TEST(CalibDsec, ComposesTheEventCameraExtrinsicsInOrder) {
 TEST(CalibEsvo, TwoFilesAndABadMatrix) {
   const std::string l = TempPath("left.yaml"), r = TempPath("right.yaml");
   const char* cam =
-      "image_width: 240\nimage_height: 180\ncamera_matrix: {rows: 3, cols: 3, data: [196, 0, 105, 0, 196, 72, 0, 0, "
-      "1]}\ndistortion_model: plumb_bob\ndistortion_coefficients: {rows: 1, cols: 4, data: [-0.3, 0.1, 0, 0]}\n"
+      "image_width: 240\nimage_height: 180\ncamera_matrix: {rows: 3, cols: 3, data: [196, 0, 105, 0, 196, "
+      "72, 0, 0, "
+      "1]}\ndistortion_model: plumb_bob\ndistortion_coefficients: {rows: 1, cols: 4, data: [-0.3, 0.1, 0, "
+      "0]}\n"
       "rectification_matrix: {rows: 3, cols: 3, data: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n";
-  std::ofstream(l) << cam << "projection_matrix: {rows: 3, cols: 4, data: [150, 0, 108, 0, 0, 150, 78, 0, 0, 0, 1, 0]}\n";
-  std::ofstream(r) << cam << "projection_matrix: {rows: 3, cols: 4, data: [150, 0, 108, -15, 0, 150, 78, 0, 0, 0, 1, 0]}\n";
+  std::ofstream(l)
+      << cam << "projection_matrix: {rows: 3, cols: 4, data: [150, 0, 108, 0, 0, 150, 78, 0, 0, 0, 1, 0]}\n";
+  std::ofstream(r)
+      << cam
+      << "projection_matrix: {rows: 3, cols: 4, data: [150, 0, 108, -15, 0, 150, 78, 0, 0, 0, 1, 0]}\n";
   StereoRig rig;
   Status s = ReadCalibrationFile(l, "esvo", &rig);
   ASSERT_TRUE(s.ok()) << s.message();
@@ -189,7 +203,8 @@ TEST(CalibEsvo, TwoFilesAndABadMatrix) {
   std::ofstream(l) << cam << "projection_matrix: {rows: 3, cols: 4, data: [150, 0, 108]}\n";
   s = ReadEsvoCalib(l, r, &rig);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find(l + ": key 'projection_matrix': expected 3x4 = 12 numbers, got 3"), std::string::npos)
+  EXPECT_NE(s.message().find(l + ": key 'projection_matrix': expected 3x4 = 12 numbers, got 3"),
+            std::string::npos)
       << s.message();
 }
 

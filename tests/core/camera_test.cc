@@ -1,10 +1,10 @@
-#include <cmath>
-#include <vector>
+#include "core/camera.h"
 
 #include <gtest/gtest.h>
-#include <opencv2/calib3d.hpp>
 
-#include "core/camera.h"
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <vector>
 
 namespace evtrack {
 

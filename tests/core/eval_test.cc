@@ -1,8 +1,8 @@
 // Trajectory evaluation against hand-computed answers.
-#include <cmath>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "core/eval/alignment.h"
 #include "core/eval/association.h"
@@ -45,8 +45,8 @@ TrajectoryErrors MustEvaluate(const Trajectory& gt, const Trajectory& est, const
 
 TEST(Eval, IdenticalTrajectoriesGiveZero) {
   const Trajectory gt = Wiggle(5.0);
-  for (const AlignmentMethod m : {AlignmentMethod::kSe3, AlignmentMethod::kSim3, AlignmentMethod::kPosYaw,
-                                  AlignmentMethod::kNone}) {
+  for (const AlignmentMethod m :
+       {AlignmentMethod::kSe3, AlignmentMethod::kSim3, AlignmentMethod::kPosYaw, AlignmentMethod::kNone}) {
     TrajectoryEvalOptions o;
     o.align = m;
     const TrajectoryErrors e = MustEvaluate(gt, gt, o);
@@ -111,11 +111,13 @@ TEST(Eval, PosYawFixesYawButNotRoll) {
   const Trajectory gt = Wiggle(4.0);
   TrajectoryEvalOptions o;
   o.align = AlignmentMethod::kPosYaw;
-  const Trajectory yawed = Transformed(gt, SE3(RpyToRotation(Eigen::Vector3d(0, 0, 40 * kDeg)), Eigen::Vector3d(1, -2, 0.5)));
+  const Trajectory yawed =
+      Transformed(gt, SE3(RpyToRotation(Eigen::Vector3d(0, 0, 40 * kDeg)), Eigen::Vector3d(1, -2, 0.5)));
   TrajectoryErrors e = MustEvaluate(gt, yawed, o);
   EXPECT_NEAR(e.ate_rmse_m, 0, 1e-9);
   EXPECT_NEAR(RotationToRpy(e.alignment.R).z(), -40 * kDeg, 1e-9);
-  const Trajectory rolled = Transformed(gt, SE3(RpyToRotation(Eigen::Vector3d(20 * kDeg, 0, 0)), Eigen::Vector3d::Zero()));
+  const Trajectory rolled =
+      Transformed(gt, SE3(RpyToRotation(Eigen::Vector3d(20 * kDeg, 0, 0)), Eigen::Vector3d::Zero()));
   EXPECT_GT(MustEvaluate(gt, rolled, o).ate_rmse_m, 0.01);
   o.align = AlignmentMethod::kSe3;
   EXPECT_NEAR(MustEvaluate(gt, rolled, o).ate_rmse_m, 0, 1e-9);
@@ -146,7 +148,8 @@ TEST(Eval, RpeOverTimeAndDistanceDeltas) {
   for (int i = 0; i <= 500; ++i) {
     const double s = 0.01 * i;
     gt.Append(SecToNs(s), SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(s, 0, 0)));
-    est.Append(SecToNs(s), SE3(RpyToRotation(Eigen::Vector3d(0, 0, 2 * kDeg * s)), Eigen::Vector3d(1.1 * s, 0, 0)));
+    est.Append(SecToNs(s),
+               SE3(RpyToRotation(Eigen::Vector3d(0, 0, 2 * kDeg * s)), Eigen::Vector3d(1.1 * s, 0, 0)));
   }
   // rpg's rule pairs pose i with the pose nearest to t_i + delta if within
   // 20% of delta, so near the end the separation is shorter than delta:
@@ -201,7 +204,8 @@ TEST(Eval, TimeOffsetsLargerThanMaxDtAreNotMatched) {
   for (const StampedPose& p : sparse_gt.poses()) shifted.Append(p.t_ns + 30 * kNsPerMs, p.T_world_cam);
   for (const AssociationRule r : {AssociationRule::kUnique, AssociationRule::kNearest}) {
     EXPECT_TRUE(AssociatePoses(shifted, sparse_gt, 20 * kNsPerMs, r).empty()) << AssociationRuleName(r);
-    EXPECT_EQ(AssociatePoses(shifted, sparse_gt, 40 * kNsPerMs, r).size(), sparse_gt.size()) << AssociationRuleName(r);
+    EXPECT_EQ(AssociatePoses(shifted, sparse_gt, 40 * kNsPerMs, r).size(), sparse_gt.size())
+        << AssociationRuleName(r);
   }
   TrajectoryEvalOptions o;
   TrajectoryErrors e;

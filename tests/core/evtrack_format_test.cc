@@ -1,5 +1,9 @@
 // The project's sequence format: HDF5 events (DSEC layout) and depth, calib.yaml,
 // sequence folders. Suites whose names start with H5 run under the sanitizer build.
+#include "core/io/evtrack_format.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <hdf5.h>
 #include <unistd.h>
 
@@ -8,10 +12,6 @@
 #include <random>
 #include <sstream>
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
-#include "core/io/evtrack_format.h"
 #include "core/io/h5_depth.h"
 #include "core/io/h5_events.h"
 #include "core/io/project_calib.h"
@@ -317,7 +317,8 @@ TEST(CalibYaml, RoundTripsRectifiedAndRawRigs) {
   EXPECT_NEAR(b2.rectified.fx, b.rectified.fx, 1e-12);
   // Same pixel mapping after the round trip.
   const Eigen::Vector2d px(40.5, 200.25);
-  EXPECT_NEAR((b2.RectifyPixel(CameraSide::kRight, px) - b.RectifyPixel(CameraSide::kRight, px)).norm(), 0, 1e-9);
+  EXPECT_NEAR((b2.RectifyPixel(CameraSide::kRight, px) - b.RectifyPixel(CameraSide::kRight, px)).norm(), 0,
+              1e-9);
   fs::remove_all(dir);
 }
 
@@ -350,7 +351,8 @@ std::string WriteTinyFolder(const std::string& dir, EventStream* left, EventStre
   *left = RandomEvents(30000, t0, 21);
   *right = RandomEvents(25000, t0, 22);
   for (int k = 0; k <= 200; ++k)
-    gt->Append(t0 + k * 5000000LL, SE3(ExpSO3(Eigen::Vector3d(0, 0.001 * k, 0)), Eigen::Vector3d(0.01 * k, 0, 0)));
+    gt->Append(t0 + k * 5000000LL,
+               SE3(ExpSO3(Eigen::Vector3d(0, 0.001 * k, 0)), Eigen::Vector3d(0.01 * k, 0, 0)));
   SequenceFolderWriter w;
   EXPECT_TRUE(w.Open(dir, rig, t0, true).ok());
   // In two chunks, like a streaming producer.
@@ -389,7 +391,8 @@ TEST(SequenceFolder, WritesAndOpensThroughTheRegistry) {
   std::unique_ptr<EventSource> src;
   ASSERT_TRUE(seq->OpenEvents(CameraSide::kRight, &src).ok());
   EventStream back;
-  for (int64_t t = seq->t_begin_ns(); !src->Done(); t += 100000000LL) ASSERT_TRUE(src->ReadUntil(t, &back).ok());
+  for (int64_t t = seq->t_begin_ns(); !src->Done(); t += 100000000LL)
+    ASSERT_TRUE(src->ReadUntil(t, &back).ok());
   ExpectSameEvents(right, back);
   EXPECT_EQ(seq->rig().rectified.fx, 50);
   std::unique_ptr<DepthSource> depth;

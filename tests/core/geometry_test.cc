@@ -1,9 +1,9 @@
-#include <cmath>
-#include <random>
+#include "core/geometry.h"
 
 #include <gtest/gtest.h>
 
-#include "core/geometry.h"
+#include <cmath>
+#include <random>
 
 namespace evtrack {
 

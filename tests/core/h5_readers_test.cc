@@ -29,7 +29,8 @@ void WriteDataset(hid_t file, const std::string& name, hid_t mem_type, hid_t fil
                   const std::vector<hsize_t>& dims, const void* data, hid_t dcpl = H5P_DEFAULT) {
   hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   H5Pset_create_intermediate_group(lcpl, 1);
-  hid_t space = dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+  hid_t space = dims.empty() ? H5Screate(H5S_SCALAR)
+                             : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
   hid_t ds = H5Dcreate2(file, name.c_str(), file_type, space, lcpl, dcpl, H5P_DEFAULT);
   ASSERT_GE(ds, 0) << name;
   ASSERT_GE(H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), 0) << name;
@@ -61,8 +62,8 @@ MvsecFixture WriteMvsec(const std::string& data_path, bool with_right = true, in
     fx.right.insert(fx.right.end(), {double(rng() % 346), double(rng() % 260), t, (rng() & 1) ? 1.0 : -1.0});
   }
   hid_t f = H5Fcreate(data_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  WriteDataset(f, "davis/left/events", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {fx.left.size() / cols, hsize_t(cols)},
-               fx.left.data());
+  WriteDataset(f, "davis/left/events", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
+               {fx.left.size() / cols, hsize_t(cols)}, fx.left.data());
   if (with_right)
     WriteDataset(f, "davis/right/events", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {fx.right.size() / 4, 4},
                  fx.right.data());
@@ -83,8 +84,10 @@ MvsecFixture WriteMvsec(const std::string& data_path, bool with_right = true, in
   hid_t g = H5Fcreate(MvsecGroundTruthPath(data_path).c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   WriteDataset(g, "davis/left/pose", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {5, 4, 4}, fx.poses.data());
   WriteDataset(g, "davis/left/pose_ts", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {5}, fx.pose_ts.data());
-  WriteDataset(g, "davis/left/depth_image_rect", H5T_NATIVE_FLOAT, H5T_IEEE_F32LE, {2, 260, 346}, fx.depth.data());
-  WriteDataset(g, "davis/left/depth_image_rect_ts", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {2}, fx.depth_ts.data());
+  WriteDataset(g, "davis/left/depth_image_rect", H5T_NATIVE_FLOAT, H5T_IEEE_F32LE, {2, 260, 346},
+               fx.depth.data());
+  WriteDataset(g, "davis/left/depth_image_rect_ts", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {2},
+               fx.depth_ts.data());
   H5Fclose(g);
   return fx;
 }
@@ -152,7 +155,8 @@ TEST(H5Mvsec, DamagedFilesNameFileAndDataset) {
   std::unique_ptr<Sequence> seq;
   Status s = OpenMvsecSequence(path, DatasetConfig(), &seq);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find(path + ": dataset 'davis/left/events' has 5 columns"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find(path + ": dataset 'davis/left/events' has 5 columns"), std::string::npos)
+      << s.message();
   // Monocular file: the right camera says so.
   WriteMvsec(path, false);
   ASSERT_TRUE(OpenMvsecSequence(path, DatasetConfig(), &seq).ok());
@@ -168,7 +172,8 @@ TEST(H5Mvsec, DamagedFilesNameFileAndDataset) {
   H5Fclose(f);
   EXPECT_FALSE(IsMvsecFile(other));
   s = OpenMvsecSequence(other, DatasetConfig(), &seq);
-  EXPECT_NE(s.message().find(other + ": dataset 'davis/left/events' is missing"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find(other + ": dataset 'davis/left/events' is missing"), std::string::npos)
+      << s.message();
   // Bad polarity and pixel values name the row.
   MvsecFixture fx = WriteMvsec(path);
   fx.left[4 * 10 + 3] = 0.5;
@@ -193,7 +198,8 @@ TEST(H5Mvsec, DamagedFilesNameFileAndDataset) {
 
 // DSEC layout with Blosc compression (filter 32001: level 5, shuffle, blosclz).
 void WriteDsecBlosc(const std::string& path, const EventStream& ev, int64_t t_offset_us) {
-  ASSERT_TRUE(EnsureBloscPlugin()) << "the Blosc HDF5 plugin (hdf5-filter-plugin-blosc-serial) is not available";
+  ASSERT_TRUE(EnsureBloscPlugin())
+      << "the Blosc HDF5 plugin (hdf5-filter-plugin-blosc-serial) is not available";
   const hsize_t n = ev.size();
   std::vector<uint32_t> t(n);
   for (size_t i = 0; i < n; ++i) t[i] = static_cast<uint32_t>(ev.t_ns()[i] / 1000 - t_offset_us);
@@ -265,9 +271,11 @@ TEST(H5Dsec, BloscCompressedStereoWithCamToCam) {
   }
   std::ofstream(root + "/calibration/cam_to_cam.yaml")
       << "intrinsics:\n"
-         "  cam0: {camera_matrix: [553.469, 553.399, 346.653, 216.521], distortion_coeffs: [-0.0935648, 0.194458, "
+         "  cam0: {camera_matrix: [553.469, 553.399, 346.653, 216.521], distortion_coeffs: [-0.0935648, "
+         "0.194458, "
          "7.64243e-05, 0.00195639], distortion_model: plumb_bob, resolution: [640, 480]}\n"
-         "  cam3: {camera_matrix: [552.182, 551.445, 314.136, 240.665], distortion_coeffs: [-0.0949, 0.2010, 0.0002, "
+         "  cam3: {camera_matrix: [552.182, 551.445, 314.136, 240.665], distortion_coeffs: [-0.0949, 0.2010, "
+         "0.0002, "
          "0.0001], distortion_model: plumb_bob, resolution: [640, 480]}\n"
          "  camRect0: {camera_matrix: [534.094, 534.094, 335.446, 223.233], resolution: [640, 480]}\n"
          "extrinsics:\n"

@@ -1,8 +1,8 @@
 // ESIM-style event generator: counts, polarities and times against closed forms.
-#include <cmath>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "core/sim/event_generator.h"
 

@@ -1,7 +1,7 @@
 // Renderer and textures: exact depth, stereo disparity f*b/z, anti-aliasing.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "core/sim/motion.h"
 #include "core/sim/renderer.h"
@@ -27,7 +27,8 @@ TEST(SimTexture, MipLevelsAverageAndSamplesHitTexels) {
   const MipTexture t(64, 32, img);
   EXPECT_EQ(t.num_levels(), 7);  // 64x32 .. 1x1
   EXPECT_FLOAT_EQ(t.Sample(10.5f, 7.5f, 0), img[7 * 64 + 10]);
-  EXPECT_FLOAT_EQ(t.Texel(1, 3, 2), 0.25f * (img[4 * 64 + 6] + img[4 * 64 + 7] + img[5 * 64 + 6] + img[5 * 64 + 7]));
+  EXPECT_FLOAT_EQ(t.Texel(1, 3, 2),
+                  0.25f * (img[4 * 64 + 6] + img[4 * 64 + 7] + img[5 * 64 + 6] + img[5 * 64 + 7]));
   double mean = 0;
   for (float v : img) mean += v;
   mean /= img.size();
@@ -78,7 +79,8 @@ TEST(SimRender, StereoPairHasDisparityFbOverZ) {
       min_z = std::min(min_z, z);
       max_z = std::max(max_z, z);
       // The 3D point of the left pixel projects into the right camera at x - f b / z.
-      const Eigen::Vector3d p_w = T_wl * (z * Eigen::Vector3d((x - cam.cx) / cam.fx, (y - cam.cy) / cam.fy, 1));
+      const Eigen::Vector3d p_w =
+          T_wl * (z * Eigen::Vector3d((x - cam.cx) / cam.fx, (y - cam.cy) / cam.fy, 1));
       const Eigen::Vector3d p_r = T_wr.inverse() * p_w;
       const double xr = cam.fx * p_r.x() / p_r.z() + cam.cx, yr = cam.fy * p_r.y() / p_r.z() + cam.cy;
       EXPECT_NEAR(xr, x - cam.fx * b / z, 2e-4);
@@ -175,8 +177,8 @@ TEST(SimMotion, ShortHoverSequencesStillHoverLongEnough) {
   for (double d : {2.0, 2.9, 3.0, 4.0, 4.99, 5.0, 10.0}) {
     const HoverTiming h = HoverTimingForDuration(d);
     const double hover = h.hover_end_s - (h.hover_start_s + h.ramp_s);
-    EXPECT_GE(h.hover_start_s, 0.4 - 1e-9) << d;                    // moves first
-    EXPECT_LE(h.hover_end_s + h.ramp_s + 0.4, d + 1e-9) << d;       // and moves again
+    EXPECT_GE(h.hover_start_s, 0.4 - 1e-9) << d;               // moves first
+    EXPECT_LE(h.hover_end_s + h.ramp_s + 0.4, d + 1e-9) << d;  // and moves again
     if (d >= 2.9) {
       EXPECT_GE(hover, 1.5 - 1e-9) << d;
     }
@@ -198,7 +200,7 @@ TEST(SimMotion, HoverStopsExceptForASmallJitter) {
     moving += (m->Position(t + 0.005) - m->Position(t)).norm();
   EXPECT_GT(max_dp, 0.0005);  // a few mm of jitter, not stillness
   EXPECT_LT(max_dp, 0.012);
-  EXPECT_GT(max_dr, 0.03);   // a few tenths of a degree
+  EXPECT_GT(max_dr, 0.03);  // a few tenths of a degree
   EXPECT_LT(max_dr, 0.6);
   EXPECT_GT(moving / h.hover_start_s, 0.25);  // it really moves before
 }

@@ -1,5 +1,7 @@
 // Whole simulated sequences: format invariants, ground truth, depth,
 // determinism, the hover sequence's event rates, the built-in cache.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -8,9 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "core/io/builtin.h"
 #include "core/io/evtrack_format.h"
@@ -155,8 +154,8 @@ TEST(SimSequence, HoverRateIsAFractionOfTheMovingRateAndMostlyNoise) {
   SimulationSummary sum;
   const Status s = sim.Run(
       [&](CameraSide, const EventStream& c) {
-        moving += c.SliceTime(t0 + 100000000LL, t0 + 600000000LL).size;     // 0.1 .. 0.6 s
-        hover += c.SliceTime(t0 + 1100000000LL, t0 + 2500000000LL).size;    // 1.1 .. 2.5 s
+        moving += c.SliceTime(t0 + 100000000LL, t0 + 600000000LL).size;   // 0.1 .. 0.6 s
+        hover += c.SliceTime(t0 + 1100000000LL, t0 + 2500000000LL).size;  // 1.1 .. 2.5 s
         return Status::Ok();
       },
       DepthFrameFn(), "hover", &sum);
@@ -167,8 +166,8 @@ TEST(SimSequence, HoverRateIsAFractionOfTheMovingRateAndMostlyNoise) {
   const double hover_rate = hover_signal_rate + hover_noise_rate;
   RecordProperty("moving_rate", std::to_string(moving_rate));
   RecordProperty("hover_rate", std::to_string(hover_rate));
-  std::printf("hover sequence: moving %.0f ev/s, hover %.0f ev/s (signal %.0f, noise %.0f)\n", moving_rate, hover_rate,
-              hover_signal_rate, hover_noise_rate);
+  std::printf("hover sequence: moving %.0f ev/s, hover %.0f ev/s (signal %.0f, noise %.0f)\n", moving_rate,
+              hover_rate, hover_signal_rate, hover_noise_rate);
   EXPECT_GT(moving_rate, 2e5);
   EXPECT_LT(hover_rate, 0.1 * moving_rate) << "hover " << hover_rate << " ev/s, moving " << moving_rate;
   EXPECT_GT(hover_noise_rate, hover_signal_rate) << "noise should dominate the hover";
@@ -230,7 +229,10 @@ TEST(SimSequence, BuiltinCacheGeneratesOnceUnderParallelProcesses) {
   ASSERT_FALSE(s.ok());
   EXPECT_THAT(s.message(), HasSubstr("simu_office_planer"));
   EXPECT_EQ(BuiltinSequenceNames().size(), 8u);
-  if (old) setenv("XDG_CACHE_HOME", saved.c_str(), 1); else unsetenv("XDG_CACHE_HOME");
+  if (old)
+    setenv("XDG_CACHE_HOME", saved.c_str(), 1);
+  else
+    unsetenv("XDG_CACHE_HOME");
   fs::remove_all(cache);
 }
 

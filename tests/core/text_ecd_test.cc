@@ -1,7 +1,6 @@
 // Event Camera Dataset text folders: exact timestamps, calibration, ground
 // truth, monocular, and damaged lines (errors name the file and the line).
 #include <gtest/gtest.h>
-
 #include <sys/stat.h>
 
 #include <cstdio>
@@ -32,8 +31,9 @@ const char kEvents[] =
 TEST(TextEcd, FolderRoundTripIsExact) {
   const std::string dir = TempDir("seq");
   Write(dir + "/events.txt", kEvents);
-  Write(dir + "/calib.txt", "199.092366542 198.82882047 132.192071378 110.712660011 -0.368436311798 0.150947243557 "
-                            "-0.000296130534385 -0.000759431726241 0.0\n");
+  Write(dir + "/calib.txt",
+        "199.092366542 198.82882047 132.192071378 110.712660011 -0.368436311798 0.150947243557 "
+        "-0.000296130534385 -0.000759431726241 0.0\n");
   Write(dir + "/groundtruth.txt",
         "1468939993.0 0.1 0.2 0.3 0 0 0 1\n1468939993.5 0.2 0.2 0.3 0 0 0.0998334 0.9950042\n");
   EXPECT_TRUE(IsEcdFolder(dir));
@@ -101,7 +101,8 @@ TEST(TextEcd, DamagedLinesNameFileAndLine) {
       {"1.0 1 2 1\n1.1 1 2 0\n1.2 3 4\n1.3 1 1 1\n", ":3: expected 4 fields 't x y p', got 3"},
       {"1.0 1 2 1\n1.1 1 2 2\n1.3 1 1 1\n", ":2: polarity must be 0 or 1, got '2'"},
       {"1.0 1 2 1\n1.1 240 2 0\n1.3 1 1 1\n", ":2: event at (x 240, y 2) is outside the 240 x 180 sensor"},
-      {"1.0 1 2 1\n0.9 1 2 0\n1.3 1 1 1\n", ":2: timestamp 0.900000000 is before the previous event's 1.000000000"},
+      {"1.0 1 2 1\n0.9 1 2 0\n1.3 1 1 1\n",
+       ":2: timestamp 0.900000000 is before the previous event's 1.000000000"},
       {"1.0 1 2 1\n1.2.3 1 2 0\n1.3 1 1 1\n", ":2: bad timestamp '1.2.3'"},
       {"1.0 1 2 1\n1.1 -1 2 0\n1.3 1 1 1\n", ":2: x and y must be non-negative integers"},
       {"1.0 1 2 1 9\n", ":1: expected 4 fields 't x y p', got 5"},
@@ -120,8 +121,8 @@ TEST(TextEcd, DamagedLinesNameFileAndLine) {
 
 TEST(TextEcd, FastSecondsParserAgreesWithTheCoreParser) {
   for (const std::string t : {"0", "1", "1468939993.067416", "1468939993.067416123", "1468939993.0674161235",
-                              "1468939993.0674161234", "0.000000001", ".5", "5.", "+2.25", "-3.000000007", "1e-3",
-                              "1.5E2", "9000000000.999999999"}) {
+                              "1468939993.0674161234", "0.000000001", ".5", "5.", "+2.25", "-3.000000007",
+                              "1e-3", "1.5E2", "9000000000.999999999"}) {
     int64_t a = 0, b = 0;
     ASSERT_TRUE(ParseSecToNs(t, &a)) << t;
     ASSERT_TRUE(ParseSecToNsFast(t.data(), t.data() + t.size(), &b)) << t;

@@ -1,7 +1,7 @@
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 #include "core/config.h"
 #include "core/io/tum.h"
@@ -10,9 +10,7 @@
 
 namespace evtrack {
 
-std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "/" + name;
-}
+std::string TempPath(const std::string& name) { return ::testing::TempDir() + "/" + name; }
 
 TEST(Trajectory, InterpolatesSlerpAndLinear) {
   Trajectory t;
@@ -78,8 +76,8 @@ struct DemoOptions {
 };
 
 TEST(Config, ReadsKeysKeepsDefaultsAndNamesErrors) {
-  YamlReader r = YamlReader::FromString("decay_s: 0.05\nsolver:\n  max_iterations: 7\nvalues: [1, 2.5]\n",
-                                        "demo.yaml");
+  YamlReader r =
+      YamlReader::FromString("decay_s: 0.05\nsolver:\n  max_iterations: 7\nvalues: [1, 2.5]\n", "demo.yaml");
   DemoOptions o;
   r.Get("decay_s", &o.decay_s);
   r.Get("loss", &o.loss);
@@ -99,7 +97,8 @@ TEST(Config, ReadsKeysKeepsDefaultsAndNamesErrors) {
     bs.Get("max_iterations", &o.max_iterations);
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.yaml: key 'solver.max_iterations'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.yaml: key 'solver.max_iterations'"), std::string::npos)
+        << e.what();
   }
   YamlReader unknown = YamlReader::FromString("decay: 1\n", "u.yaml");
   unknown.Get("decay_s", &o.decay_s);

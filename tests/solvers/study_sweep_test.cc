@@ -1,12 +1,12 @@
 // The sweep machinery end to end with a fake tracker (a script honouring the
 // `evtrack track` CLI contract): matrix expansion, parallel runs, atomic
 // results, resume, failures, tables, job lists.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <regex>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "solvers/study/sweep_runner.h"
 #include "solvers/study/tables.h"
@@ -41,8 +41,9 @@ Fixture MakeFixture(const std::string& name) {
 }
 
 SweepConfig TinyConfig(const Fixture& f, const std::string& variants_yaml, const std::string& extra = "") {
-  const std::string text = "name: tiny\ntrials: 2\nseed: 1\nsequences:\n  - {name: seqA, input: " + f.gt_path +
-                           ", groundtruth: " + f.gt_path + "}\nvariants:\n" + variants_yaml + extra;
+  const std::string text =
+      "name: tiny\ntrials: 2\nseed: 1\nsequences:\n  - {name: seqA, input: " + f.gt_path +
+      ", groundtruth: " + f.gt_path + "}\nvariants:\n" + variants_yaml + extra;
   WriteText(f.dir + "/sweep.yaml", text);
   return SweepConfig::FromFile(f.dir + "/sweep.yaml");
 }
@@ -64,10 +65,11 @@ const char* kFourVariants =
 
 TEST(StudySweep, ExpandsTheMatrixWithOverridesAndLambdaAxis) {
   const Fixture f = MakeFixture("expand");
-  const SweepConfig c = TinyConfig(f,
-                                   "  - {name: A, config: a.yaml, overrides: {noise: 0.5, tracker.max_iterations: 7}}\n"
-                                   "  - {name: T, config: tsem.yaml}\n",
-                                   "lambda_th: [10, 31.5]\nlambda_variants: [T]\n");
+  const SweepConfig c =
+      TinyConfig(f,
+                 "  - {name: A, config: a.yaml, overrides: {noise: 0.5, tracker.max_iterations: 7}}\n"
+                 "  - {name: T, config: tsem.yaml}\n",
+                 "lambda_th: [10, 31.5]\nlambda_variants: [T]\n");
   const std::vector<SweepJob> jobs = ExpandJobs(c);
   ASSERT_EQ(jobs.size(), 2u * (1 + 2));  // trials x (A + T@10 + T@31.5)
   EXPECT_EQ(jobs[0].column, "A");
@@ -88,8 +90,9 @@ TEST(StudySweep, ExpandsTheMatrixWithOverridesAndLambdaAxis) {
 
 TEST(StudySweep, TrialsVaryTrackerSeedAndOptionallySequenceSeedInTheTrackCommand) {
   const Fixture f = MakeFixture("seeds");
-  SweepConfig c = TinyConfig(f, "  - {name: A, config: a.yaml}\n",
-                             "vary_sequence_seed: true\nsequence_seed: 7\nduration_s: 2.5\nsnapshot_at_s: [0.5, 1]\n");
+  SweepConfig c =
+      TinyConfig(f, "  - {name: A, config: a.yaml}\n",
+                 "vary_sequence_seed: true\nsequence_seed: 7\nduration_s: 2.5\nsnapshot_at_s: [0.5, 1]\n");
   const std::vector<SweepJob> jobs = ExpandJobs(c);
   ASSERT_EQ(jobs.size(), 2u);
   EXPECT_EQ(jobs[0].sequence_seed, 7);
@@ -97,9 +100,9 @@ TEST(StudySweep, TrialsVaryTrackerSeedAndOptionallySequenceSeedInTheTrackCommand
   SweepRunOptions o = Options(f);
   o.tracker_command = {"evtrack", "track"};
   const std::vector<std::string> argv = TrackCommand(c, o, jobs[0], "/r");
-  EXPECT_THAT(argv, ::testing::ElementsAre("evtrack", "track", "--config", "/r/config.yaml", "--sequence", f.gt_path,
-                                           "--seed", "1", "--duration", "2.5", "--sequence-seed", "7",
-                                           "--snapshot-at", "0.5,1", "--out", "/r"));
+  EXPECT_THAT(argv, ::testing::ElementsAre("evtrack", "track", "--config", "/r/config.yaml", "--sequence",
+                                           f.gt_path, "--seed", "1", "--duration", "2.5", "--sequence-seed",
+                                           "7", "--snapshot-at", "0.5,1", "--out", "/r"));
   // Only trial 0 takes snapshots.
   EXPECT_THAT(TrackCommand(c, o, jobs[1], "/r"), ::testing::Not(::testing::Contains("--snapshot-at")));
   c.vary_sequence_seed = false;
@@ -289,7 +292,8 @@ TEST(StudySweep, EmitsJobListAndSlurmArrayAndRunsSingleJobs) {
   const SweepConfig c = TinyConfig(f, "  - {name: A, config: a.yaml}\n  - {name: B, config: b.yaml}\n");
   const SweepRunOptions o = Options(f);
   size_t n = 0;
-  ASSERT_TRUE(EmitJobs(c, o.out_dir, {"/x/evtrack", "sweep", "--config", c.file, "--out", o.out_dir}, &n).ok());
+  ASSERT_TRUE(
+      EmitJobs(c, o.out_dir, {"/x/evtrack", "sweep", "--config", c.file, "--out", o.out_dir}, &n).ok());
   EXPECT_EQ(n, 4u);
   EXPECT_EQ(CountLines(o.out_dir + "/jobs.txt"), 4);
   EXPECT_THAT(ReadAll(o.out_dir + "/jobs.txt"), HasSubstr("/x/evtrack sweep --config " + c.file));
@@ -315,9 +319,12 @@ TEST(StudySweep, EmitsJobListAndSlurmArrayAndRunsSingleJobs) {
 
 TEST(StudyTables, TwoLowestMaskSharesTies) {
   using V = std::vector<std::optional<double>>;
-  EXPECT_THAT(TwoLowestMask(V{4.7, 4.0, 3.9, 3.7, 4.1}), ::testing::ElementsAre(false, false, true, true, false));
-  EXPECT_THAT(TwoLowestMask(V{3.4, 3.44, 3.6, std::nullopt}), ::testing::ElementsAre(true, true, false, false));
-  EXPECT_THAT(TwoLowestMask(V{4.6, 4.6, 4.6, 4.5, 4.4}), ::testing::ElementsAre(false, false, false, true, true));
+  EXPECT_THAT(TwoLowestMask(V{4.7, 4.0, 3.9, 3.7, 4.1}),
+              ::testing::ElementsAre(false, false, true, true, false));
+  EXPECT_THAT(TwoLowestMask(V{3.4, 3.44, 3.6, std::nullopt}),
+              ::testing::ElementsAre(true, true, false, false));
+  EXPECT_THAT(TwoLowestMask(V{4.6, 4.6, 4.6, 4.5, 4.4}),
+              ::testing::ElementsAre(false, false, false, true, true));
   EXPECT_THAT(TwoLowestMask(V{std::nullopt, 2.0}), ::testing::ElementsAre(false, true));
 }
 
