@@ -1,4 +1,6 @@
 // evtrack info PATH: summarises a TUM trajectory or any readable sequence.
+#include <sys/stat.h>
+
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -12,6 +14,11 @@
 namespace evtrack {
 namespace app {
 namespace {
+
+bool IsDirectory(const std::string& path) {
+  struct stat st;
+  return stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
 
 int InfoTum(const std::string& path) {
   Trajectory traj;
@@ -115,7 +122,9 @@ int InfoSequence(const std::string& path) {
 int RunInfo(const std::vector<std::string>& args) {
   if (args.size() != 1) return Fail("info", "expected exactly one PATH (see evtrack info --help)");
   const std::string& path = args[0];
-  if (path.size() > 4 && path.substr(path.size() - 4) == ".txt" && LooksLikeTum(path)) return InfoTum(path);
+  // A .txt file is a TUM trajectory (ECD text datasets are folders): read it
+  // as such, so a malformed file is reported with the line that is wrong.
+  if (path.size() > 4 && path.substr(path.size() - 4) == ".txt" && !IsDirectory(path)) return InfoTum(path);
   return InfoSequence(path);
 }
 
