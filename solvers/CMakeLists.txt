@@ -1,2 +1,2 @@
-evtrack_module(NAME solvers DIRS study DEPS evtrack::costs PRIVATE_DEPS ${OpenCV_LIBS})
+evtrack_module(NAME solvers DIRS study mapping DEPS evtrack::costs PRIVATE_DEPS ${OpenCV_LIBS})
 target_include_directories(evtrack_solvers PRIVATE ${OpenCV_INCLUDE_DIRS})

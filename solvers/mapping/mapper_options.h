@@ -1,0 +1,94 @@
+#pragma once
+// StereoMapperOptions: the `mapper:` block of a tracker config (the stereo
+// mapper of `--map stereo`). Every key's default is ESVO's
+// (esvo_core/cfg/mapping/mapping_rpg.yaml and esvo_Mapping.cpp); the ESVO
+// parameter name is given beside each key.
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+
+#include "core/config.h"
+
+namespace evtrack {
+
+struct StereoMapperOptions {
+  double rate_hz = 20.0;  // mapping_rate_hz
+  // Inverse-depth range (1/m): invDepth_min_range, invDepth_max_range.
+  double inv_depth_min = 0.16;
+  double inv_depth_max = 2.0;
+
+  // Events: the latest `events_per_tick` left events of the last
+  // `event_window_s` (PROCESS_EVENT_NUM; 10 * BM_half_slice_thickness).
+  int events_per_tick = 1000;
+  double event_window_s = 0.01;
+  // Initialisation: SGBM kept at the latest events_per_tick left events of the
+  // last init_event_window_s (2 * BM_half_slice_thickness); at least
+  // init_min_points points (INIT_SGM_DP_NUM_THRESHOLD).
+  double init_event_window_s = 0.002;
+  int init_min_points = 500;
+  // OpenCV StereoSGBM (esvo_Mapping.cpp): 48 disparities, block 11,
+  // P1 = 8 * block^2, P2 = 32 * block^2, uniqueness 11.
+  int sgbm_num_disparities = 48;
+  int sgbm_block_size = 11;
+  int sgbm_uniqueness_ratio = 11;
+  double init_inv_depth_std = 0.001;  // std of an SGBM point (1/m)
+
+  // Block matching (EventBM): patch (patch_size_X x patch_size_Y), disparity
+  // search [max(floor(f b rho_min), bm_min_disparity), min(ceil(f b rho_max),
+  // bm_max_disparity)] with step bm_step, accepted if 0.5 (1 - ZNCC) <=
+  // bm_zncc_threshold; a patch with more than bm_max_flat_fraction of its
+  // pixels < 1 is skipped.
+  int patch_x = 15;
+  int patch_y = 7;
+  int bm_min_disparity = 1;
+  int bm_max_disparity = 40;
+  int bm_step = 1;
+  double bm_zncc_threshold = 0.1;
+  double bm_max_flat_fraction = 0.95;
+
+  // Refinement (DepthProblem): Student-t (Tdist_nu, Tdist_scale, Tdist_stdvar),
+  // at most max_iterations LM iterations; variance = stdvar^2 (J^T J)^-1.
+  double student_t_nu = 2.1897;
+  double student_t_scale = 16.6397;
+  double student_t_stdvar = 56.5347;
+  int max_iterations = 10;
+  // Culling: std <= std_threshold (stdVar_vis_threshold), cost <=
+  // residual_threshold^2 * patch area (residual_vis_threshold), inverse depth
+  // in range.
+  double std_threshold = 0.015;
+  double residual_threshold = 20.0;
+
+  // Fusion (DepthFusion): const_points keeps the newest depth sets while they
+  // hold <= 1.5 * max_fusion_points points (maxNumFusionPoints);
+  // const_frames keeps the newest max_fusion_frames sets (maxNumFusionFrames).
+  std::string fusion_strategy = "const_points";
+  int max_fusion_points = 5000;
+  int max_fusion_frames = 40;
+  // 0: fuse into the 4 pixels around the propagated point; r > 0: the
+  // (2r+1)^2 pixels around it (fusion_radius).
+  int fusion_radius = 0;
+  // Cleaning keeps points with age >= age_threshold (age_vis_threshold),
+  // std <= std_threshold and inverse depth in range.
+  int age_threshold = 1;
+  // Fused map handed to the tracker once it holds this many points (ESVO
+  // publishes once the depth sets hold > 0.5 * maxNumFusionPoints).
+  int min_map_points = 2500;
+
+  // Regularisation (DepthRegularization; ESVO: off on simulated data).
+  bool regularization = false;
+  int regularization_radius = 5;
+  int regularization_min_neighbours = 8;
+  int regularization_min_close_neighbours = 8;
+
+  // Event poses from the tracked trajectory: an event up to this far outside
+  // the tracked span takes the nearest end pose; further out it is skipped.
+  double pose_tolerance_s = 0.02;
+  // Threads for per-event matching and refinement (results do not depend on it).
+  int num_threads = 1;
+
+  void Read(YamlReader& r);
+  bool Check(std::string* why) const;
+  YAML::Node ToYaml() const;
+};
+
+}  // namespace evtrack
