@@ -99,6 +99,8 @@ int InfoSequence(const std::string& path) {
     for (const TopicInfo& t : seq->topics())
       topics.push_back({{"name", t.name}, {"type", t.type}, {"messages", t.messages}});
     j["topics"] = topics;
+    if (seq->trigger_count() >= 0) j["triggers"] = seq->trigger_count();
+    j["notes"] = seq->notes();
     std::printf("%s\n", j.dump().c_str());
     return 0;
   }
@@ -113,9 +115,13 @@ int InfoSequence(const std::string& path) {
               static_cast<unsigned long long>(all.negative));
   std::printf("  ground truth: %zu poses\n", gt ? gt->size() : size_t{0});
   std::printf("  depth:        %s\n", seq->has_depth() ? "yes" : "no");
+  if (seq->trigger_count() >= 0)
+    std::printf("  triggers:     %lld (not counted as events)\n",
+                static_cast<long long>(seq->trigger_count()));
   for (const TopicInfo& t : seq->topics())
     std::printf("  topic %-32s %-36s %llu messages\n", t.name.c_str(), t.type.c_str(),
                 static_cast<unsigned long long>(t.messages));
+  for (const std::string& n : seq->notes()) std::printf("  note: %s\n", n.c_str());
   return 0;
 }
 
@@ -135,7 +141,9 @@ EVTRACK_REGISTER_COMMAND(kInfo,
                           "summarises any readable input: format, counts, duration, resolution",
                           "evtrack info PATH|NAME [--dataset configs/datasets/X.yaml] [--json]\n\n"
                           "PATH: a TUM trajectory (.txt, 8 columns), a sequence folder, a bag, an HDF5\n"
-                          "file, an Event Camera Dataset folder, or a built-in sequence name.",
+                          "file, a Prophesee .raw file, an Event Camera Dataset folder, or a built-in\n"
+                          "sequence name. Bare files need no calibration: the resolution comes from\n"
+                          "the file; external triggers are reported apart from the event counts.",
                           {"dataset", "duration", "seed"},
                           &RunInfo});
 

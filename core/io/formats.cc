@@ -5,6 +5,7 @@
 #include "core/io/ecd.h"
 #include "core/io/evtrack_format.h"
 #include "core/io/mvsec.h"
+#include "core/io/prophesee_raw.h"
 #include "core/io/rosbag_sequence.h"
 #include "core/io/sequence.h"
 
@@ -15,6 +16,7 @@ void RegisterAllSequenceFormats() {
   RegisterSequenceFolderFormat();   // the project's folder format
   RegisterEcdFormat();              // Event Camera Dataset folder (events.txt)
   RegisterRosbagFormat();           // .bag (ROS bag v2.0, by its magic)
+  RegisterPropheseeRawFormat();     // Prophesee .raw (% header, EVT 2.0/2.1/3.0)
   RegisterMvsecFormat();            // HDF5 with davis/left/events
   RegisterDsecFormat();             // HDF5 with events/{x,y,t,p}
 }

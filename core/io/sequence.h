@@ -80,6 +80,12 @@ class Sequence {
   virtual bool KnownEventCounts(CameraSide, EventCounts*) const { return false; }
   // Topics / datasets with message types and counts, for `info` (formats with topics).
   virtual std::vector<TopicInfo> topics() const { return {}; }
+  // Decoder remarks for `info` (skipped words, a truncated tail, ...), each
+  // naming the file; empty for a clean input.
+  virtual std::vector<std::string> notes() const { return {}; }
+  // External-trigger events the input records (kept apart from the change-
+  // detection events), or -1 if the format has none.
+  virtual int64_t trigger_count() const { return -1; }
 };
 
 struct SequenceOpenOptions {

@@ -1,0 +1,132 @@
+// `evtrack info` and `evtrack convert` on bare recordings (Prophesee RAW):
+// no calibration needed for info and for a dvs_msgs bag; the project's format
+// asks for one.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/io/prophesee_evt.h"
+#include "core/io/ros_msgs.h"
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out;
+};
+
+Result RunCli(const std::string& args) {
+  Result r;
+  const std::string cmd = std::string(EVTRACK_BIN) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof(buf), p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string Tmp(const std::string& name) {
+  return std::string(EVTRACK_BINARY_DIR) + "/test_tmp_formats_" + name;
+}
+
+// 3000 events over 0.3 s (1000 ON), 2 triggers, one reserved word.
+std::string WriteRaw() {
+  evtrack::EventStream ev;
+  for (int i = 0; i < 3000; ++i)
+    ev.Append(static_cast<uint16_t>(i % 640), static_cast<uint16_t>((i / 640) % 480), 1000000 + i * 100000LL,
+              i % 3 == 0 ? 1 : 0);
+  std::vector<uint8_t> words;
+  evtrack::EncodeEvt3(ev.All(), 0, &words);
+  for (uint16_t w : {0xA101, 0xA100, 0x1000}) {
+    words.push_back(w & 0xFF);
+    words.push_back(w >> 8);
+  }
+  const std::string path = Tmp("rec.raw");
+  std::ofstream f(path, std::ios::binary);
+  f << "% camera_integrator_name Prophesee\n% evt 3.0\n% plugin_name hal_plugin_gen31_fx3\n% end\n";
+  f.write(reinterpret_cast<const char*>(words.data()), static_cast<std::streamsize>(words.size()));
+  return path;
+}
+
+TEST(AppsFormats, InfoOnABareRawFile) {
+  const std::string raw = WriteRaw();
+  Result r = RunCli("info --json " + raw);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["format"], "prophesee_raw");
+  EXPECT_EQ(j["width"], 640);
+  EXPECT_EQ(j["height"], 480);
+  EXPECT_EQ(j["events"]["total"], 3000);
+  EXPECT_EQ(j["events"]["positive"], 1000);
+  EXPECT_EQ(j["events"]["negative"], 2000);
+  EXPECT_EQ(j["triggers"], 2);
+  EXPECT_EQ(j["stereo"], false);
+  EXPECT_NEAR(j["duration_s"].get<double>(), 0.2999, 1e-9);
+  ASSERT_EQ(j["notes"].size(), 1u);
+  EXPECT_NE(j["notes"][0].get<std::string>().find("reserved type"), std::string::npos);
+  r = RunCli("info " + raw);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("triggers:     2"), std::string::npos) << r.out;
+}
+
+TEST(AppsFormats, ConvertRawToDvsBagAndBack) {
+  const std::string raw = WriteRaw();
+  const std::string bag = Tmp("rec.bag");
+  std::remove(bag.c_str());
+  Result r = RunCli("convert " + raw + " --out " + bag + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = RunCli("info --json " + bag);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["format"], "rosbag");
+  EXPECT_EQ(j["events"]["total"], 3000);
+  EXPECT_EQ(j["events"]["positive"], 1000);
+  EXPECT_EQ(j["width"], 640);
+  bool found = false;
+  for (const auto& t : j["topics"])
+    if (t["name"] == "/davis/left/events" && t["type"] == "dvs_msgs/EventArray") found = true;
+  EXPECT_TRUE(found) << r.out;
+  // A slice: events from 0.1 s to 0.2 s after the first.
+  r = RunCli("convert " + raw + " --out " + bag + " --start 0.1 --end 0.2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = RunCli("info --json " + bag);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["events"]["total"], 1000);
+}
+
+TEST(AppsFormats, ConvertToTheProjectFormatNeedsACalibration) {
+  const std::string raw = WriteRaw();
+  const std::string dir = Tmp("rec_seq");
+  Result r = RunCli("convert " + raw + " --out " + dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("no usable calibration"), std::string::npos) << r.out;
+  // With a Kalibr camchain (its cam0 is used: a RAW file is one camera).
+  const std::string camchain = Tmp("camchain.yaml");
+  std::ofstream(camchain)
+      << "cam0:\n  camera_model: pinhole\n  intrinsics: [500, 500, 320, 240]\n"
+         "  distortion_model: equidistant\n  distortion_coeffs: [0.01, -0.02, 0.003, -0.001]\n"
+         "  resolution: [640, 480]\n"
+         "cam1:\n  camera_model: pinhole\n  intrinsics: [500, 500, 320, 240]\n"
+         "  distortion_model: equidistant\n  distortion_coeffs: [0, 0, 0, 0]\n"
+         "  resolution: [640, 480]\n"
+         "  T_cn_cnm1: [[1, 0, 0, -0.1], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n";
+  const std::string cfg = Tmp("raw_dataset.yaml");
+  std::ofstream(cfg) << "name: rawtest\ncalibration:\n  source: file\n  format: kalibr\n  file: " << camchain
+                     << "\n";
+  r = RunCli("convert " + raw + " --out " + dir + " --dataset " + cfg + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = RunCli("info --json " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["format"], "evtrack");
+  EXPECT_EQ(j["events"]["total"], 3000);
+  EXPECT_EQ(j["stereo"], false);
+}
+
+}  // namespace

@@ -1,0 +1,123 @@
+// Reading Prophesee RAW files: the whole path a tracker uses
+// (PropheseeRawReader: file chunks -> EVT decoder -> EventSource::ReadUntil
+// slices of 10 ms), and the decoder alone on bytes in memory. The events
+// (4 M, a moving edge: runs of 1..12 neighbouring pixels of one row at one
+// microsecond, ~20 M events/s of sensor time, 1280 x 720) are encoded once per
+// format with the project's encoders and written to the temp folder.
+//   bin/bench_raw --benchmark_filter=BM_ReadRawFile
+// Reports items_per_second = events per second on one core.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include "core/io/prophesee_evt.h"
+#include "core/io/prophesee_raw.h"
+#include "core/io/ros_msgs.h"
+
+namespace evtrack {
+namespace {
+
+constexpr size_t kEvents = 4000000;
+
+const EventStream& BenchEvents() {
+  static const EventStream ev = [] {
+    std::mt19937 rng(1);
+    EventStream s;
+    s.Reserve(kEvents + 16);
+    int64_t t_us = 1000;
+    double edge = 0;
+    while (s.size() < kEvents) {
+      // A few rows fire per microsecond along a vertical edge moving right.
+      for (int r = 0, rows = 1 + static_cast<int>(rng() % 4); r < rows; ++r) {
+        const uint16_t y = static_cast<uint16_t>(rng() % 720);
+        const uint8_t p = rng() & 1;
+        uint16_t x = static_cast<uint16_t>((static_cast<int>(edge) + rng() % 16) % 1260);
+        for (int k = 0, n = 1 + static_cast<int>(rng() % 12); k < n; ++k) {
+          s.Append(x, y, t_us * 1000, p);
+          x = static_cast<uint16_t>(x + 1 + (rng() % 4 == 0));
+        }
+      }
+      ++t_us;
+      edge += 0.01;
+    }
+    return s;
+  }();
+  return ev;
+}
+
+struct Fixture {
+  std::string path;
+  PropheseeRawHeader header;
+  std::vector<uint8_t> words;
+};
+
+const Fixture& BenchFile(int kind) {
+  static Fixture f[3];
+  Fixture& x = f[kind];
+  if (!x.path.empty()) return x;
+  const char* tmp = std::getenv("TMPDIR");
+  const char* names[] = {"evt3", "evt2", "evt21"};
+  x.path = std::string(tmp ? tmp : "/tmp") + "/evtrack_bench_" + names[kind] + ".raw";
+  const char* headers[] = {"% evt 3.0\n", "% evt 2.0\n", "% evt 2.1\n"};
+  if (kind == 0) EncodeEvt3(BenchEvents().All(), 0, &x.words);
+  if (kind == 1) EncodeEvt2(BenchEvents().All(), &x.words);
+  if (kind == 2) EncodeEvt21(BenchEvents().All(), false, &x.words);
+  std::ofstream out(x.path, std::ios::binary);
+  out << headers[kind] << "% geometry 1280x720\n% end\n";
+  out.write(reinterpret_cast<const char*>(x.words.data()), static_cast<std::streamsize>(x.words.size()));
+  out.close();
+  const Status s = ReadPropheseeRawHeader(x.path, 0, 0, &x.header);
+  if (!s.ok()) std::fprintf(stderr, "%s\n", s.message().c_str());
+  return x;
+}
+
+void BM_ReadRawFile(benchmark::State& state) {
+  const Fixture& f = BenchFile(static_cast<int>(state.range(0)));
+  size_t total = 0;
+  EventStream out;
+  for (auto _ : state) {
+    std::unique_ptr<PropheseeRawReader> r;
+    if (!PropheseeRawReader::Open(f.path, f.header, &r).ok()) {
+      state.SkipWithError("open failed");
+      break;
+    }
+    for (int64_t t = 10000000; !r->Done(); t += 10000000) {
+      out.Clear();
+      if (!r->ReadUntil(t, &out).ok()) break;
+      total += out.size();
+    }
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(total));
+  state.counters["bytes_per_event"] = static_cast<double>(f.words.size()) / kEvents;
+}
+BENCHMARK(BM_ReadRawFile)->Arg(0)->Arg(1)->Arg(2)->ArgName("evt3_evt2_evt21")->Unit(benchmark::kMillisecond);
+
+void BM_DecodeEvtInMemory(benchmark::State& state) {
+  const int kind = static_cast<int>(state.range(0));
+  const Fixture& f = BenchFile(kind);
+  const EvtEncoding enc[] = {EvtEncoding::kEvt3, EvtEncoding::kEvt2, EvtEncoding::kEvt21};
+  EventStream out;
+  out.Reserve(kEvents);
+  size_t total = 0;
+  for (auto _ : state) {
+    EvtDecoder d(enc[kind], 1280, 720);
+    out.Clear();
+    d.Decode(f.words.data(), f.words.size(), &out, nullptr);
+    total += out.size();
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(total));
+}
+BENCHMARK(BM_DecodeEvtInMemory)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("evt3_evt2_evt21")
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace evtrack
+
+BENCHMARK_MAIN();
