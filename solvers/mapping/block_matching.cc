@@ -88,14 +88,96 @@ BlockMatchResult MatchOnEpipolarLine(const float* left, const float* right, int 
   for (int i = 0; i < n; ++i) t[i] = (t[i] - mean) / sa;
 
   Searcher s{right, width, hx, hy, n, x, y, t};
-  double best = 1.0;
+  double best = 1.0, subpixel = -1.0;
   int best_d = -1;
-  for (int d = o.min_disparity; d <= o.max_disparity; d += o.step) {
-    if (!s.Valid(d, width)) continue;
-    const double c = s.Cost(d);
-    if (c <= best) {
-      best = c;
-      best_d = d;
+  if (o.step == 1) {
+    // All disparities at once: per template pixel, one pass over the
+    // candidates (independent accumulators, so the loop vectorises), and
+    // box sums of the right strip's column sums for the means and stds.
+    const int dlo = std::max(o.min_disparity, x + hx - (width - 2)),
+              dhi = std::min(o.max_disparity, x - hx - 1);
+    if (dhi < dlo) return BlockMatchResult::kNoMatch;
+    const int nd = dhi - dlo + 1;
+    double acc[256];
+    std::vector<double> acc_big;
+    double* a = acc;
+    if (nd > 256) {
+      acc_big.resize(nd);
+      a = acc_big.data();
+    }
+    std::fill(a, a + nd, 0.0);
+    // Candidate k has disparity dhi - k; its patch starts at column x0 + k.
+    const int x0 = x - dhi - hx, ncols = nd + o.patch_x - 1;
+    double cs[512], cs2[512];
+    std::vector<double> cs_big;
+    double *c1 = cs, *c2 = cs2;
+    if (ncols > 512) {
+      cs_big.resize(2 * ncols);
+      c1 = cs_big.data();
+      c2 = cs_big.data() + ncols;
+    }
+    std::fill(c1, c1 + ncols, 0.0);
+    std::fill(c2, c2 + ncols, 0.0);
+    int k = 0;
+    for (int r = -hy; r <= hy; ++r) {
+      const float* row = right + static_cast<size_t>(y + r) * width + x0;
+      for (int c = 0; c < ncols; ++c) {
+        const double b = row[c];
+        c1[c] += b;
+        c2[c] += b * b;
+      }
+      for (int c = 0; c < o.patch_x; ++c, ++k) {
+        const double tv = t[k];
+        const float* rc = row + c;
+        for (int j = 0; j < nd; ++j) a[j] += tv * rc[j];
+      }
+    }
+    double s1 = 0, s2 = 0;
+    for (int c = 0; c < o.patch_x - 1; ++c) {
+      s1 += c1[c];
+      s2 += c2[c];
+    }
+    // Scan by increasing disparity (k = nd - 1 .. 0), as the scalar search.
+    double b1s[256], b2s[256];
+    std::vector<double> box_big;
+    double *box1 = b1s, *box2 = b2s;
+    if (nd > 256) {
+      box_big.resize(2 * nd);
+      box1 = box_big.data();
+      box2 = box_big.data() + nd;
+    }
+    for (int j = 0; j < nd; ++j) {
+      s1 += c1[j + o.patch_x - 1];
+      s2 += c2[j + o.patch_x - 1];
+      box1[j] = s1;
+      box2[j] = s2;
+      s1 -= c1[j];
+      s2 -= c2[j];
+    }
+    for (int j = nd - 1; j >= 0; --j) {
+      const double mb = box1[j] / n;
+      const double sb = std::sqrt(std::max(0.0, box2[j] / n - mb * mb)) + 1e-6;
+      a[j] = 0.5 * (1.0 - a[j] / (sb * n));  // a[j] now holds the cost
+      if (a[j] <= best) {
+        best = a[j];
+        best_d = dhi - j;
+      }
+    }
+    subpixel = best_d;
+    const int jb = dhi - best_d;
+    if (jb >= 1 && jb + 1 < nd) {
+      const double cm = a[jb + 1], cp = a[jb - 1];  // disparity - 1, + 1
+      const double den = cm - 2.0 * best + cp;
+      if (den > 1e-12) subpixel += std::clamp(0.5 * (cm - cp) / den, -0.5, 0.5);
+    }
+  } else {
+    for (int d = o.min_disparity; d <= o.max_disparity; d += o.step) {
+      if (!s.Valid(d, width)) continue;
+      const double c = s.Cost(d);
+      if (c <= best) {
+        best = c;
+        best_d = d;
+      }
     }
   }
   if (best_d < 0) return BlockMatchResult::kNoMatch;
@@ -116,6 +198,7 @@ BlockMatchResult MatchOnEpipolarLine(const float* left, const float* right, int 
   if (!(best <= o.zncc_threshold)) return BlockMatchResult::kNoMatch;
   match->disparity = best_d;
   match->cost = best;
+  match->subpixel_disparity = o.step == 1 ? subpixel : best_d;
   return BlockMatchResult::kMatched;
 }
 

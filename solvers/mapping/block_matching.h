@@ -32,6 +32,10 @@ enum class BlockMatchResult { kMatched, kOutside, kFlat, kNoMatch };
 struct BlockMatch {
   int disparity = 0;  // x_left - x_right, pixels
   double cost = 1.0;  // 0.5 (1 - ZNCC) of the best candidate
+  // disparity + the vertex of the parabola through the costs at disparity
+  // -1, 0, +1 (clamped to +-0.5; = disparity when a neighbour is missing):
+  // a sub-pixel start for the refinement (step 1 only).
+  double subpixel_disparity = 0.0;
 };
 
 BlockMatchResult MatchOnEpipolarLine(const float* left, const float* right, int width, int height, int x,

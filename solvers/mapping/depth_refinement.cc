@@ -7,7 +7,7 @@
 namespace evtrack {
 
 namespace {
-constexpr double kXTol = 1e-4, kFTol = 1e-6;
+constexpr double kXTol = 1e-3, kFTol = 1e-6;
 }  // namespace
 
 bool RefineInverseDepth(const DepthResidual& residual, double rho0, int max_iterations, double stdvar,

@@ -7,11 +7,13 @@
 // steps -g / (H (1 + lambda)) with g = J^T r, H = J^T J; a step that lowers C
 // is taken and lambda /= 10, otherwise lambda = max(1, 4 lambda) (the step
 // at least halves); stops after max_iterations evaluated steps, or after a
-// step (taken or not) with |step| <= 1e-4 (|rho| + 1e-4) or |change of C| <=
+// step (taken or not) with |step| <= 1e-3 (|rho| + 1e-3) or |change of C| <=
 // 1e-6 C. (ESVO's Eigen LM: xtol = ftol = 1e-6 on its trust region, 10
-// iterations; 1e-4 of rho is 0.0015 px of disparity at f b = 30 px, rho =
-// 0.5, and the Student-t reweighting makes C noisier than that, so tighter
-// tolerances only spend the 10 iterations.) Variance of rho: stdvar^2 / H at the solution (ESVO:
+// iterations. 1e-3 of rho is 0.015 px of disparity at f b = 30 px, rho =
+// 0.5, far below the culling std (0.015 1/m = 0.45 px), and the Student-t
+// reweighting makes C noisier than tighter steps: with 1e-6 nearly every
+// event spent all 10 iterations; 1e-3 takes ~2.5 and the simu_office_planar
+// depth error of mapping_sim_test did not grow.) Variance of rho: stdvar^2 / H at the solution (ESVO:
 // Tdist_stdvar^2 (J^T J)^-1).
 #include "costs/depth_residual.h"
 

@@ -41,6 +41,10 @@ void StereoMapperOptions::Read(YamlReader& r) {
   r.Get("regularization_min_close_neighbours", &regularization_min_close_neighbours);
   r.Get("pose_tolerance_s", &pose_tolerance_s);
   r.Get("num_threads", &num_threads);
+  if (r.Has("time_surface")) {
+    YamlReader ts = r.Child("time_surface");
+    time_surface.Read(ts);
+  }
   r.Finish();
 }
 
@@ -82,6 +86,13 @@ YAML::Node StereoMapperOptions::ToYaml() const {
   n["regularization_min_close_neighbours"] = regularization_min_close_neighbours;
   n["pose_tolerance_s"] = pose_tolerance_s;
   n["num_threads"] = num_threads;
+  YAML::Node ts;
+  ts["decay_s"] = time_surface.decay_s;
+  ts["blur_kernel"] = time_surface.blur_kernel;
+  ts["blur_sigma"] = time_surface.blur_sigma;
+  ts["polarity"] = time_surface.polarity;
+  ts["median_filter"] = time_surface.median_filter;
+  n["time_surface"] = ts;
   return n;
 }
 
@@ -149,6 +160,11 @@ bool StereoMapperOptions::Check(std::string* why) const {
     return Fail(why, "regularization_min_close_neighbours", ">= 0", regularization_min_close_neighbours);
   if (!(pose_tolerance_s >= 0.0)) return Fail(why, "pose_tolerance_s", ">= 0", pose_tolerance_s);
   if (num_threads < 1 || num_threads > 64) return Fail(why, "num_threads", "in [1, 64]", num_threads);
+  std::string ts_why;
+  if (!time_surface.Check(&ts_why)) {
+    *why = "mapper.time_surface: " + ts_why;
+    return false;
+  }
   return true;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/config.h"
+#include "representations/time_surface.h"
 
 namespace evtrack {
 
@@ -83,6 +84,10 @@ struct StereoMapperOptions {
   // Event poses from the tracked trajectory: an event up to this far outside
   // the tracked span takes the nearest end pose; further out it is skipped.
   double pose_tolerance_s = 0.02;
+  // The stereo map source's own left/right time surfaces (TimeSurface keys;
+  // only decay_s, polarity and median_filter matter: the mapper reads the
+  // positive image).
+  TimeSurfaceOptions time_surface;
   // Threads for per-event matching and refinement (results do not depend on it).
   int num_threads = 1;
 

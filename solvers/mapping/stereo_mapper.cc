@@ -197,7 +197,7 @@ Status StereoMapper::Tick(const MapperInput& in, SemiDenseMap* map, MapperTick* 
   struct Slot {
     bool matched = false, kept = false, refined = false;
     Eigen::Vector2d x;
-    int disparity = 0;
+    double disparity = 0;
     int iterations = 0;
     DepthEstimate estimate;
   };
@@ -210,7 +210,7 @@ Status StereoMapper::Tick(const MapperInput& in, SemiDenseMap* map, MapperTick* 
     BlockMatch m;
     if (MatchOnEpipolarLine(L, R, W, H, x, y, bm, &m) != BlockMatchResult::kMatched) return;
     s.matched = true;
-    s.disparity = m.disparity;
+    s.disparity = m.subpixel_disparity;
   });
   tick->match_ms = MsSince(t0);
 

@@ -84,6 +84,37 @@ TEST(BlockMatching, CoarseToFineAndRejections) {
   EXPECT_EQ(MatchOnEpipolarLine(L.data(), R.data(), kW, kH, 90, 50, o, &m), BlockMatchResult::kNoMatch);
 }
 
+TEST(BlockMatching, AllDisparitiesPathEqualsThePlainFormula) {
+  // Noisy pair: costs are not all ~0, so the comparison means something.
+  std::vector<float> L = Plane(0), R = Plane(9.0);
+  for (size_t i = 0; i < R.size(); ++i) R[i] += static_cast<float>(20.0 * std::sin(1.7 * i));
+  BlockMatchOptions o;
+  o.zncc_threshold = 1.0;
+  for (int x : {40, 90, 140}) {
+    BlockMatch m;
+    ASSERT_EQ(MatchOnEpipolarLine(L.data(), R.data(), kW, kH, x, 47, o, &m), BlockMatchResult::kMatched);
+    double best = 1.0;
+    int best_d = -1;
+    for (int d = o.min_disparity; d <= o.max_disparity; ++d) {
+      if (x - d - 7 < 1 || x - d + 7 > kW - 2) continue;
+      std::vector<float> a, b;
+      for (int dy = -3; dy <= 3; ++dy)
+        for (int dx = -7; dx <= 7; ++dx) {
+          a.push_back(L[(47 + dy) * kW + x + dx]);
+          b.push_back(R[(47 + dy) * kW + x - d + dx]);
+        }
+      const double c = ZnccCost(a.data(), b.data(), 105);
+      if (c <= best) {
+        best = c;
+        best_d = d;
+      }
+    }
+    EXPECT_EQ(m.disparity, best_d) << x;
+    EXPECT_NEAR(m.cost, best, 1e-9) << x;
+    EXPECT_GT(m.cost, 1e-3);
+  }
+}
+
 TEST(BlockMatching, ZnccCostOfKnownPatches) {
   const float a[4] = {1, 2, 3, 4}, b[4] = {10, 20, 30, 40}, c[4] = {4, 3, 2, 1};
   EXPECT_NEAR(ZnccCost(a, b, 4), 0.0, 1e-6);  // perfectly correlated
@@ -122,7 +153,7 @@ TEST(DepthRefinement, LeanSolverAgreesWithCeresAndRecoversTheDepth) {
     ceres::Solver::Summary s;
     ceres::Solve(so, &problem, &s);
     EXPECT_NEAR(lean.inv_depth, rho, 2e-5) << s.BriefReport();
-    EXPECT_NEAR(lean.cost, 2.0 * s.final_cost, 1e-3 * lean.cost + 1e-4);
+    EXPECT_NEAR(lean.cost, 2.0 * s.final_cost, 1e-3 * lean.cost + 1e-2);  // from ~2000 at rho0
   }
 }
 
