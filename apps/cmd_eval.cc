@@ -1,12 +1,16 @@
 // evtrack eval --gt GT --est EST: ATE / RPE of an estimate against ground truth.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
+#include "core/eval/rpg_relative_error.h"
 #include "core/eval/trajectory_error.h"
+#include "core/io/rpg_results.h"
 #include "core/io/tum.h"
+#include "core/time.h"
 
 DEFINE_string(gt, "", "ground-truth trajectory (TUM: t tx ty tz qx qy qz qw)");
 DEFINE_string(est, "", "estimated trajectory (TUM)");
@@ -17,10 +21,46 @@ DEFINE_string(assoc, "unique",
               "nearest (evo: nearest stamp for each pose of the shorter trajectory, |dt| <= max-dt)");
 DEFINE_double(rpe_delta, 1.0, "RPE over pose pairs this many seconds apart");
 DEFINE_double(rpe_delta_m, -1, "if > 0: RPE over pose pairs this many metres of ground-truth path apart");
+DEFINE_string(
+    rpe_distances, "auto",
+    "rpg_trajectory_evaluation's relative error at these sub-trajectory lengths [m]: auto (10..50 % "
+    "of the ground-truth length, truncated to cm) | D1,D2,...");
+DEFINE_string(start_time, "",
+              "evaluate only ground-truth stamps >= this absolute time [s] (rpg's start_time_sec)");
+DEFINE_string(end_time, "",
+              "evaluate only ground-truth stamps <= this absolute time [s] (rpg's end_time_sec)");
+DEFINE_string(export_rpg, "",
+              "also write DIR/stamped_traj_estimate.txt, stamped_groundtruth.txt, eval_cfg.yaml (and "
+              "start_end_time.yaml) for rpg_trajectory_evaluation");
 
 namespace evtrack {
 namespace app {
 namespace {
+
+// "auto" -> {} ; "0.5,1,2" -> {0.5, 1, 2}.
+bool ParseDistances(const std::string& text, std::vector<double>* out) {
+  out->clear();
+  if (text == "auto") return true;
+  size_t a = 0;
+  while (a <= text.size()) {
+    size_t b = text.find(',', a);
+    if (b == std::string::npos) b = text.size();
+    const std::string item = text.substr(a, b - a);
+    char* end = nullptr;
+    const double d = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !(d > 0) || !std::isfinite(d)) return false;
+    out->push_back(d);
+    a = b + 1;
+  }
+  return !out->empty();
+}
+
+Trajectory Crop(const Trajectory& t, int64_t t0, int64_t t1) {
+  Trajectory out;
+  for (const StampedPose& p : t.poses())
+    if (p.t_ns >= t0 && p.t_ns <= t1) out.Append(p.t_ns, p.T_world_cam);
+  return out;
+}
 
 int RunEval(const std::vector<std::string>& args) {
   if (!args.empty()) return Fail("eval", "unexpected argument '" + args[0] + "' (see evtrack eval --help)");
@@ -35,14 +75,36 @@ int RunEval(const std::vector<std::string>& args) {
   o.rpe_delta_m = FLAGS_rpe_delta_m;
   std::string why;
   if (!o.Check(&why)) return Fail("eval", why);
+  RpgRelativeErrorOptions rpg;
+  if (!ParseDistances(FLAGS_rpe_distances, &rpg.distances_m))
+    return Fail("eval", "--rpe-distances: expected auto or positive metres D1,D2,... (got '" +
+                            FLAGS_rpe_distances + "')");
+  rpg.max_dt_s = o.max_dt_s;
+  rpg.align = o.align;
+  if (!FLAGS_start_time.empty() && !ParseSecToNs(FLAGS_start_time, &rpg.start_ns))
+    return Fail("eval", "--start-time: not a number of seconds: '" + FLAGS_start_time + "'");
+  if (!FLAGS_end_time.empty() && !ParseSecToNs(FLAGS_end_time, &rpg.end_ns))
+    return Fail("eval", "--end-time: not a number of seconds: '" + FLAGS_end_time + "'");
+  if (!rpg.Check(&why)) return Fail("eval", why);
   Trajectory gt, est;
   Status s = ReadTum(FLAGS_gt, &gt);
   if (!s.ok()) return Fail("eval", s.message());
   s = ReadTum(FLAGS_est, &est);
   if (!s.ok()) return Fail("eval", s.message());
+  if (!FLAGS_export_rpg.empty()) {
+    s = ExportRpgResultsFolder(FLAGS_export_rpg, gt, est, o.align, rpg.start_ns, rpg.end_ns);
+    if (!s.ok()) return Fail("eval", s.message());
+  }
+  // The window applies to the ground truth (ATE: its poses inside; RPE: rpg's rule).
+  const Trajectory gt_window = Crop(gt, rpg.start_ns, rpg.end_ns);
   TrajectoryErrors e;
-  s = EvaluateTrajectory(gt, est, o, &e);
+  s = EvaluateTrajectory(gt_window, est, o, &e);
   if (!s.ok()) return Fail("eval", FLAGS_est + " vs " + FLAGS_gt + ": " + s.message());
+  // rpg's relative error has its own (unique) association: when it finds too
+  // few pairs (e.g. with --assoc nearest and a wide --max-dt) it is reported
+  // as missing, and the ATE still stands.
+  RpgRelativeErrorResult rel;
+  const Status rel_status = ComputeRpgRelativeErrors(gt, est, rpg, &rel);
 
   const bool has_rpe = e.rpe_pairs > 0;
   if (FLAGS_json) {
@@ -70,6 +132,22 @@ int RunEval(const std::vector<std::string>& args) {
     // No pair at the requested delta: null, not a made-up number.
     j["rpe_trans_rmse_m"] = has_rpe ? nlohmann::json(e.rpe_trans_rmse_m) : nlohmann::json(nullptr);
     j["rpe_rot_rmse_deg"] = has_rpe ? nlohmann::json(e.rpe_rot_rmse_deg) : nlohmann::json(nullptr);
+    j["gt_length_m"] = rel.gt_length_m;
+    nlohmann::json list = nlohmann::json::array();
+    for (const RpgRelativeError& r : rel.per_distance)
+      list.push_back({{"distance_m", r.distance_m},
+                      {"samples", r.trans.num_samples},
+                      {"trans_rmse_m", r.trans.rmse},
+                      {"trans_mean_m", r.trans.mean},
+                      {"trans_median_m", r.trans.median},
+                      {"trans_std_m", r.trans.std},
+                      {"trans_max_m", r.trans.max},
+                      {"trans_mean_percent", r.trans_perc.mean},
+                      {"rot_rmse_deg", r.rot.rmse},
+                      {"rot_mean_deg", r.rot.mean},
+                      {"yaw_mean_deg", r.yaw.mean}});
+    j["rpe"] = list;
+    if (!rel_status.ok()) j["rpe_error"] = rel_status.message();
     std::printf("%s\n", j.dump().c_str());
     return 0;
   }
@@ -91,22 +169,39 @@ int RunEval(const std::vector<std::string>& args) {
   } else {
     std::printf("  RPE (%s):  no pose pair this far apart\n", delta.c_str());
   }
+  if (!rel_status.ok())
+    std::printf("  relative error (rpg_trajectory_evaluation): %s\n", rel_status.message().c_str());
+  if (rel_status.ok())
+    std::printf("  relative error (rpg_trajectory_evaluation), ground truth %.3f m:\n", rel.gt_length_m);
+  for (const RpgRelativeError& r : rel.per_distance)
+    std::printf(
+        "    %8.2f m: %5zu samples  trans rmse %.4f m  mean %.4f m  median %.4f m  (%.2f %%)  rot rmse %.3f "
+        "deg\n",
+        r.distance_m, r.trans.num_samples, r.trans.rmse, r.trans.mean, r.trans.median, r.trans_perc.mean,
+        r.rot.rmse);
+  if (!FLAGS_export_rpg.empty()) std::printf("  rpg results folder: %s\n", FLAGS_export_rpg.c_str());
   return 0;
 }
 
 }  // namespace
 
 EVTRACK_REGISTER_COMMAND(
-    kEval, {"eval",
-            "ATE / RPE of an estimated trajectory against ground truth",
-            "evtrack eval --gt GT.txt --est EST.txt [--align se3|sim3|posyaw|none] "
-            "[--max-dt 0.02]\n    [--assoc unique|nearest] [--rpe-delta S | --rpe-delta-m D] "
-            "[--json]\n\n"
-            "Associates stamps (rpg_trajectory_evaluation's or evo's rule), aligns all matched\n"
-            "poses (Umeyama), prints ATE (translation RMSE/mean/median/max, rotation RMSE) and\n"
-            "RPE. Refuses fewer than 3 matched poses and unsorted stamps.",
-            {"gt", "est", "align", "max_dt", "assoc", "rpe_delta", "rpe_delta_m"},
-            &RunEval});
+    kEval,
+    {"eval",
+     "ATE / RPE of an estimated trajectory against ground truth",
+     "evtrack eval --gt GT.txt --est EST.txt [--align se3|sim3|posyaw|none] "
+     "[--max-dt 0.02]\n    [--assoc unique|nearest] [--rpe-delta S | --rpe-delta-m D] "
+     "[--rpe-distances auto|D1,D2,...]\n    [--start-time S] [--end-time S] [--export-rpg DIR] [--json]\n\n"
+     "Associates stamps (rpg_trajectory_evaluation's or evo's rule), aligns all matched\n"
+     "poses (Umeyama), prints ATE (translation RMSE/mean/median/max, rotation RMSE) and\n"
+     "RPE. Refuses fewer than 3 matched poses and unsorted stamps.\n"
+     "Also rpg_trajectory_evaluation's relative error at sub-trajectory lengths, computed as\n"
+     "that tool does (unique association, sim3 scale applied, no per-segment alignment);\n"
+     "--start-time/--end-time: absolute stamps [s], inclusive, on the ground truth (rpg's\n"
+     "start_end_time.yaml). --export-rpg DIR writes the folder rpg's scripts read.",
+     {"gt", "est", "align", "max_dt", "assoc", "rpe_delta", "rpe_delta_m", "rpe_distances", "start_time",
+      "end_time", "export_rpg"},
+     &RunEval});
 
 }  // namespace app
 }  // namespace evtrack
