@@ -44,23 +44,20 @@ Status CountEvents(const Sequence& seq, CameraSide side, EventCounts* c) {
   if (seq.KnownEventCounts(side, c)) return Status::Ok();
   std::unique_ptr<EventSource> src;
   EVTRACK_RETURN_IF_ERROR(seq.OpenEvents(side, &src));
-  EventStream chunk;
   const int64_t step = kNsPerSec / 2;
   const int64_t t0 = seq.t_begin_ns(), t1 = seq.t_end_ns();
   ProgressBar bar(side == CameraSide::kLeft ? "counting left events" : "counting right events",
                   std::max<int64_t>(1, (t1 - t0) / step + 1));
-  int64_t k = 0;
-  for (int64_t t = t0 + step; !src->Done(); t += step) {
-    chunk.Clear();
-    EVTRACK_RETURN_IF_ERROR(src->ReadUntil(t, &chunk));
+  // Chunks jump over stretches without events: the work follows the file's
+  // size, not its time span (a stray stamp years ahead costs one step).
+  return ForEachEventChunk(src.get(), t0, step, [&](const EventStream& chunk) {
     c->total += chunk.size();
     const size_t pos = chunk.CountPositive();
     c->positive += pos;
     c->negative += chunk.size() - pos;
-    bar.Update(++k);
-    if (t > t1 + 10 * kNsPerSec && src->Done()) break;
-  }
-  return Status::Ok();
+    bar.Update(std::min<int64_t>((t1 - t0) / step + 1, (chunk.t_back_ns() - t0) / step + 1));
+    return Status::Ok();
+  });
 }
 
 int InfoSequence(const std::string& path) {

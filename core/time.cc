@@ -28,7 +28,7 @@ bool ParseSecToNs(const std::string& text, int64_t* t_ns) {
   if (s.find_first_of("eE") != std::string::npos) {
     char* end = nullptr;
     const double v = std::strtod(s.c_str(), &end);
-    if (end != s.c_str() + s.size() || !std::isfinite(v)) return false;
+    if (end != s.c_str() + s.size() || !std::isfinite(v) || std::fabs(v) > 9e9) return false;  // int64 ns
     *t_ns = SecToNs(v);
     return true;
   }

@@ -37,38 +37,6 @@ std::string BaseOf(const std::string& p) {
   return s == std::string::npos ? p : p.substr(s + 1);
 }
 
-// Checks every delivered event against the sensor size (a damaged file must
-// not hand out-of-image pixels to the consumers).
-class CheckedEventSource : public EventSource {
- public:
-  CheckedEventSource(std::unique_ptr<H5EventReader> inner, int width, int height)
-      : inner_(std::move(inner)), width_(width), height_(height) {}
-  Status ReadUntil(int64_t t_end_ns, EventStream* out) override {
-    const size_t n0 = out->size();
-    EVTRACK_RETURN_IF_ERROR(inner_->ReadUntil(t_end_ns, out));
-    const uint16_t* x = out->x().data();
-    const uint16_t* y = out->y().data();
-    for (size_t i = n0; i < out->size(); ++i) {
-      if (x[i] >= width_ || y[i] >= height_) {
-        const std::string msg = inner_->path() + ": events/x,y index " + std::to_string(delivered_ + i - n0) +
-                                ": (x " + std::to_string(x[i]) + ", y " + std::to_string(y[i]) +
-                                ") is outside the " + std::to_string(width_) + " x " +
-                                std::to_string(height_) + " sensor";
-        out->Truncate(n0);
-        return Status::Error(msg);
-      }
-    }
-    delivered_ += out->size() - n0;
-    return Status::Ok();
-  }
-  bool Done() const override { return inner_->Done(); }
-
- private:
-  std::unique_ptr<H5EventReader> inner_;
-  int width_, height_;
-  uint64_t delivered_ = 0;
-};
-
 class DsecSequence : public Sequence {
  public:
   std::string name() const override { return name_; }
@@ -92,7 +60,7 @@ class DsecSequence : public Sequence {
                            "'; set dsec.right_events in the dataset config): this sequence is monocular");
     std::unique_ptr<H5EventReader> r;
     EVTRACK_RETURN_IF_ERROR(H5EventReader::Open(side == CameraSide::kLeft ? path_ : right_path_, &r));
-    out->reset(new CheckedEventSource(std::move(r), rig_.raw(side).width, rig_.raw(side).height));
+    *out = CheckPixels(std::move(r), rig_.raw(side).width, rig_.raw(side).height);
     return Status::Ok();
   }
 

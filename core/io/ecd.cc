@@ -188,6 +188,15 @@ class EcdEventSource : public EventSource {
     return Status::Ok();
   }
   bool Done() const override { return done_ && !has_pending_; }
+  Status PeekNextTime(bool* has, int64_t* t_ns) override {
+    if (!has_pending_ && !done_) {
+      EventStream none;
+      EVTRACK_RETURN_IF_ERROR(ReadUntil(INT64_MIN, &none));  // parks the next event in pending_
+    }
+    *has = has_pending_;
+    if (has_pending_) *t_ns = pending_.t_ns;
+    return Status::Ok();
+  }
 
  private:
   LineReader lines_;

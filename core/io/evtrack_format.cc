@@ -48,7 +48,8 @@ class FolderSequence : public Sequence {
     std::unique_ptr<H5EventReader> r;
     EVTRACK_RETURN_IF_ERROR(
         H5EventReader::Open(dir_ + (side == CameraSide::kLeft ? "/events/left.h5" : "/events/right.h5"), &r));
-    *out = std::move(r);
+    const PinholeCamera& cam = rig_.events_rectified ? rig_.rectified : rig_.raw(side);
+    *out = CheckPixels(std::move(r), cam.width, cam.height);
     return Status::Ok();
   }
   const Trajectory* groundtruth() const override { return has_gt_ ? &gt_ : nullptr; }
@@ -159,28 +160,18 @@ Status WriteSequenceFolder(const Sequence& src, const std::string& dir, int64_t 
   SequenceFolderWriter w;
   EVTRACK_RETURN_IF_ERROR(w.Open(dir, src.rig(), t0, src.has_depth()));
   const int64_t step = kNsPerSec / 4;
-  EventStream chunk;
   for (int s = 0; s < (src.has_right() ? 2 : 1); ++s) {
     const CameraSide side = static_cast<CameraSide>(s);
     std::unique_ptr<EventSource> in;
     EVTRACK_RETURN_IF_ERROR(src.OpenEvents(side, &in));
-    // Skip events before t0 chunk by chunk.
-    for (int64_t t = src.t_begin_ns(); t < t0 && !in->Done();) {
-      t = std::min(t + step, t0);
-      chunk.Clear();
-      EVTRACK_RETURN_IF_ERROR(in->ReadUntil(t, &chunk));
-    }
-    for (int64_t t = t0; !in->Done();) {
-      int64_t next = t + step;
-      if (!to_end && next >= t1) next = t1;
-      if (to_end && t > src.t_end_ns() + kNsPerSec) next = INT64_MAX;  // stray late events: take them all
-      chunk.Clear();
-      EVTRACK_RETURN_IF_ERROR(in->ReadUntil(next, &chunk));
-      EVTRACK_RETURN_IF_ERROR(w.AppendEvents(side, chunk.All()));
-      t = next;
-      if (!to_end && t >= t1) break;
-      if (next == INT64_MAX) break;
-    }
+    // Skip events before t0 chunk by chunk, then copy [t0, t1) (to the end:
+    // every later event too). Empty stretches are jumped over, so the work
+    // follows the number of events, not the time span.
+    EVTRACK_RETURN_IF_ERROR(ForEachEventChunk(
+        in.get(), src.t_begin_ns(), step, [](const EventStream&) { return Status::Ok(); }, t0));
+    EVTRACK_RETURN_IF_ERROR(ForEachEventChunk(
+        in.get(), t0, step, [&](const EventStream& chunk) { return w.AppendEvents(side, chunk.All()); },
+        to_end ? INT64_MAX : t1));
   }
   if (src.has_depth()) {
     std::unique_ptr<DepthSource> depth;

@@ -2,6 +2,8 @@
 
 #include <hdf5.h>
 
+#include <cmath>
+
 namespace evtrack {
 
 H5DepthWriter::~H5DepthWriter() {
@@ -86,6 +88,12 @@ Status H5DepthReader::Open(const std::string& path, std::unique_ptr<H5DepthReade
   if (tdims[0] != dims[0])
     return Status::Error(path + ": dataset 't_ns' has " + std::to_string(tdims[0]) +
                          " stamps but 'depth' has " + std::to_string(dims[0]) + " frames");
+  if (dims[1] == 0 || dims[2] == 0 || dims[1] > 65535 || dims[2] > 65535)
+    return Status::Error(path + ": dataset 'depth' frames are " + std::to_string(dims[2]) + " x " +
+                         std::to_string(dims[1]) + " (expected 1 .. 65535 pixels a side)");
+  EVTRACK_RETURN_IF_ERROR(
+      h5::CheckLoadable(r->depth_.get(), path, "depth", dims[1] * dims[2], 4));  // a frame
+  EVTRACK_RETURN_IF_ERROR(h5::CheckLoadable(t.get(), path, "t_ns", tdims[0], 8));
   r->height_ = static_cast<int>(dims[1]);
   r->width_ = static_cast<int>(dims[2]);
   r->stamps_.resize(tdims[0]);
@@ -110,6 +118,8 @@ Status H5DepthReader::Read(size_t i, std::vector<float>* depth_m) {
   if (H5Dread(depth_.get(), H5T_NATIVE_FLOAT, mspace.get(), fspace.get(), H5P_DEFAULT, depth_m->data()) < 0)
     return Status::Error(path_ + ": cannot read dataset 'depth' frame " + std::to_string(i) +
                          " (file truncated or damaged?)");
+  for (float& d : *depth_m)
+    if (!(std::isfinite(d) && d > 0)) d = 0.0f;  // NaN, inf, <= 0: no surface
   return Status::Ok();
 }
 

@@ -4,7 +4,9 @@
 //          rectified left camera, row-major, 0 = no surface
 //   t_ns   N int64, absolute stamps (ns)
 // One chunk per frame, deflate + shuffle, no object timestamps (byte-identical
-// output for the same input). The reader loads one frame at a time.
+// output for the same input). The reader loads one frame at a time; a value
+// that is NaN, infinite or <= 0 reads as 0 (no surface), a decreasing or
+// repeated t_ns is an error naming the element.
 #include <cstdint>
 #include <memory>
 #include <string>

@@ -71,6 +71,32 @@ Status CheckDataset(Id ds, const std::string& file_name, const std::string& name
   return Status::Ok();
 }
 
+Status CheckStored(Id ds, const std::string& file_name, const std::string& name) {
+  Handle space(H5Dget_space(ds), H5Sclose);
+  if (H5Sget_simple_extent_npoints(space.get()) <= 0) return Status::Ok();
+  H5D_space_status_t st;
+  if (H5Dget_space_status(ds, &st) < 0 || st == H5D_SPACE_STATUS_NOT_ALLOCATED)
+    return Status::Error(file_name + ": dataset '" + name +
+                         "' has no data stored in the file (never written, or the file is damaged)");
+  return Status::Ok();
+}
+
+Status CheckLoadable(Id ds, const std::string& file_name, const std::string& name, uint64_t elements,
+                     uint64_t element_bytes) {
+  EVTRACK_RETURN_IF_ERROR(CheckStored(ds, file_name, name));
+  // Deflate cannot compress more than ~1032:1, so a dataset declaring far
+  // more bytes than it stores is damaged (mostly unwritten chunks).
+  const uint64_t stored = H5Dget_storage_size(ds);
+  const uint64_t declared = elements * element_bytes;
+  if (element_bytes > 0 && elements > (uint64_t{1} << 40) / element_bytes)
+    return Status::Error(file_name + ": dataset '" + name + "' declares " + std::to_string(elements) +
+                         " elements (too many to load)");
+  if (declared > 2048 * stored + (1 << 20))
+    return Status::Error(file_name + ": dataset '" + name + "' declares " + std::to_string(declared) +
+                         " bytes but stores only " + std::to_string(stored) + " (damaged or truncated file)");
+  return Status::Ok();
+}
+
 Status ReadRange1D(Id ds, Id mem_type, uint64_t begin, uint64_t count, void* buf,
                    const std::string& file_name, const std::string& name) {
   if (count == 0) return Status::Ok();
@@ -91,6 +117,8 @@ Status ReadRange1D(Id ds, Id mem_type, uint64_t begin, uint64_t count, void* buf
 namespace {
 
 constexpr hsize_t kChunk = 65536;
+// |t| and |t_offset + t| (us) must stay below this, so that ns fit in int64.
+constexpr int64_t kMaxAbsUs = 9000000000000000LL;
 constexpr size_t kWriteBuffer = 1 << 18;
 
 Status CreateExtendible(hid_t parent, const std::string& file, const char* name, hid_t file_type,
@@ -274,10 +302,32 @@ Status H5EventReader::Open(const std::string& path, std::unique_ptr<H5EventReade
       return Status::Error(path + ": cannot read dataset 't_offset' (file truncated or damaged?)");
     r->t_offset_us_ = off;
   }
+  if (r->t_offset_us_ < -kMaxAbsUs || r->t_offset_us_ > kMaxAbsUs)
+    return Status::Error(path + ": dataset 't_offset' = " + std::to_string(r->t_offset_us_) +
+                         " us is outside +-" + std::to_string(kMaxAbsUs) + " us");
+  if (n > 0) {
+    for (int i = 0; i < 4; ++i) EVTRACK_RETURN_IF_ERROR(h5::CheckStored(handles[i]->get(), path, names[i]));
+  }
+  int64_t t0 = 0, t1 = 0;
+  if (n > 0) {
+    EVTRACK_RETURN_IF_ERROR(r->ReadT(0, &t0));
+    EVTRACK_RETURN_IF_ERROR(r->ReadT(n - 1, &t1));
+    if (t1 < t0)
+      return Status::Error(path + ": dataset 'events/t' is not time-sorted (element " +
+                           std::to_string(n - 1) + " = " + std::to_string(t1) +
+                           " us is before element 0 = " + std::to_string(t0) + " us)");
+  }
+  r->t_first_ns_ = (r->t_offset_us_ + t0) * 1000;
+  r->t_last_ns_ = (r->t_offset_us_ + t1) * 1000;
   if (H5Lexists(f, "ms_to_idx", H5P_DEFAULT) > 0) {
     h5::Handle d;
     EVTRACK_RETURN_IF_ERROR(h5::OpenDataset(f, path, "ms_to_idx", &d));
     EVTRACK_RETURN_IF_ERROR(h5::CheckDataset(d.get(), path, "ms_to_idx", false, 1, &dims));
+    EVTRACK_RETURN_IF_ERROR(h5::CheckLoadable(d.get(), path, "ms_to_idx", dims[0], 8));
+    const uint64_t needed = static_cast<uint64_t>(std::max<int64_t>(0, t1)) / 1000 + 2;
+    if (dims[0] > needed + 16)
+      return Status::Error(path + ": dataset 'ms_to_idx' has " + std::to_string(dims[0]) +
+                           " entries, the events' time span needs " + std::to_string(needed));
     r->ms_to_idx_.resize(dims[0]);
     EVTRACK_RETURN_IF_ERROR(
         h5::ReadRange1D(d.get(), H5T_NATIVE_UINT64, 0, dims[0], r->ms_to_idx_.data(), path, "ms_to_idx"));
@@ -286,20 +336,30 @@ Status H5EventReader::Open(const std::string& path, std::unique_ptr<H5EventReade
         return Status::Error(path + ": dataset 'ms_to_idx' is inconsistent at entry " + std::to_string(k));
     }
   }
-  int64_t t0 = 0, t1 = 0;
-  if (n > 0) {
-    EVTRACK_RETURN_IF_ERROR(r->ReadT(0, &t0));
-    EVTRACK_RETURN_IF_ERROR(r->ReadT(n - 1, &t1));
-    if (t1 < t0) return Status::Error(path + ": dataset 'events/t' is not time-sorted (last < first)");
-  }
-  r->t_first_ns_ = (r->t_offset_us_ + t0) * 1000;
-  r->t_last_ns_ = (r->t_offset_us_ + t1) * 1000;
   *out = std::move(r);
   return Status::Ok();
 }
 
 Status H5EventReader::ReadT(uint64_t i, int64_t* t) {
-  return h5::ReadRange1D(dt_.get(), H5T_NATIVE_INT64, i, 1, t, path_, "events/t");
+  EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(dt_.get(), H5T_NATIVE_INT64, i, 1, t, path_, "events/t"));
+  return CheckT(i, *t);
+}
+
+Status H5EventReader::CheckT(uint64_t i, int64_t t) const {
+  if (t < -kMaxAbsUs || t > kMaxAbsUs || t_offset_us_ + t < -kMaxAbsUs || t_offset_us_ + t > kMaxAbsUs)
+    return Status::Error(path_ + ": dataset 'events/t', element " + std::to_string(i) + ": " +
+                         std::to_string(t) + " us (+ t_offset) is outside +-" + std::to_string(kMaxAbsUs) +
+                         " us");
+  return Status::Ok();
+}
+
+Status H5EventReader::PeekNextTime(bool* has, int64_t* t_ns) {
+  *has = cursor_ < n_;
+  if (!*has) return Status::Ok();
+  int64_t t = 0;
+  EVTRACK_RETURN_IF_ERROR(ReadT(cursor_, &t));
+  *t_ns = (t_offset_us_ + t) * 1000;
+  return Status::Ok();
 }
 
 Status H5EventReader::LowerBound(int64_t t_rel, uint64_t* idx) {
@@ -338,6 +398,7 @@ Status H5EventReader::LowerBound(int64_t t_rel, uint64_t* idx) {
 Status H5EventReader::Seek(int64_t t_ns) {
   // First event with (off + t) * 1000 >= t_ns  <=>  t >= ceil(t_ns / 1000) - off.
   const int64_t t_rel = -FloorDiv(-t_ns, 1000) - t_offset_us_;
+  last_t_rel_ = std::numeric_limits<int64_t>::min();
   return LowerBound(t_rel, &cursor_);
 }
 
@@ -347,15 +408,21 @@ Status H5EventReader::ReadUntil(int64_t t_end_ns, EventStream* out) {
   uint64_t end = 0;
   EVTRACK_RETURN_IF_ERROR(LowerBound(t_rel, &end));
   if (end <= cursor_) return Status::Ok();
-  EVTRACK_RETURN_IF_ERROR(ReadIndexRange(cursor_, end, out));
+  EVTRACK_RETURN_IF_ERROR(ReadRange(cursor_, end, &last_t_rel_, out));
   cursor_ = end;
   return Status::Ok();
 }
 
 Status H5EventReader::ReadIndexRange(uint64_t begin, uint64_t end, EventStream* out) {
+  int64_t prev = std::numeric_limits<int64_t>::min();
+  return ReadRange(begin, end, &prev, out);
+}
+
+Status H5EventReader::ReadRange(uint64_t begin, uint64_t end, int64_t* last_t_rel, EventStream* out) {
   end = std::min(end, n_);
   constexpr uint64_t kBlock = 1 << 20;
-  int64_t prev = std::numeric_limits<int64_t>::min();
+  int64_t& prev = *last_t_rel;
+  const size_t n0 = out->size();
   for (uint64_t b = begin; b < end; b += kBlock) {
     const uint64_t k = std::min(kBlock, end - b);
     xbuf_.resize(k);
@@ -372,9 +439,14 @@ Status H5EventReader::ReadIndexRange(uint64_t begin, uint64_t end, EventStream* 
         h5::ReadRange1D(dp_.get(), H5T_NATIVE_UINT8, b, k, pbuf_.data(), path_, "events/p"));
     for (uint64_t i = 0; i < k; ++i) {
       const int64_t t = tbuf_[i];
-      if (t < prev)
-        return Status::Error(path_ + ": dataset 'events/t' is not time-sorted at element " +
-                             std::to_string(b + i));
+      Status bad = t < prev ? Status::Error(path_ + ": dataset 'events/t' is not time-sorted at element " +
+                                            std::to_string(b + i) + " (" + std::to_string(t) + " us after " +
+                                            std::to_string(prev) + " us)")
+                            : CheckT(b + i, t);
+      if (!bad.ok()) {
+        out->Truncate(n0);
+        return bad;
+      }
       prev = t;
       out->Append(xbuf_[i], ybuf_[i], (t_offset_us_ + t) * 1000, pbuf_[i] ? 1 : 0);
     }
@@ -395,6 +467,45 @@ Status H5EventReader::CountPolarities(EventCounts* c) {
   c->total = n_;
   c->negative = n_ - c->positive;
   return Status::Ok();
+}
+
+namespace {
+
+class CheckedEventSource : public EventSource {
+ public:
+  CheckedEventSource(std::unique_ptr<H5EventReader> inner, int width, int height)
+      : inner_(std::move(inner)), width_(width), height_(height) {}
+  Status ReadUntil(int64_t t_end_ns, EventStream* out) override {
+    const size_t n0 = out->size();
+    EVTRACK_RETURN_IF_ERROR(inner_->ReadUntil(t_end_ns, out));
+    const uint16_t* x = out->x().data();
+    const uint16_t* y = out->y().data();
+    for (size_t i = n0; i < out->size(); ++i) {
+      if (x[i] >= width_ || y[i] >= height_) {
+        const std::string msg = inner_->path() + ": events/x,y index " + std::to_string(delivered_ + i - n0) +
+                                ": (x " + std::to_string(x[i]) + ", y " + std::to_string(y[i]) +
+                                ") is outside the " + std::to_string(width_) + " x " +
+                                std::to_string(height_) + " sensor";
+        out->Truncate(n0);
+        return Status::Error(msg);
+      }
+    }
+    delivered_ += out->size() - n0;
+    return Status::Ok();
+  }
+  bool Done() const override { return inner_->Done(); }
+  Status PeekNextTime(bool* has, int64_t* t_ns) override { return inner_->PeekNextTime(has, t_ns); }
+
+ private:
+  std::unique_ptr<H5EventReader> inner_;
+  int width_, height_;
+  uint64_t delivered_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<EventSource> CheckPixels(std::unique_ptr<H5EventReader> reader, int width, int height) {
+  return std::unique_ptr<EventSource>(new CheckedEventSource(std::move(reader), width, height));
 }
 
 }  // namespace evtrack

@@ -19,6 +19,15 @@
 // matching HDF5 filter (deflate is built in; Blosc needs a plugin).
 //
 // Errors name the file and the dataset.
+//
+// Ordering and range policy: ReadUntil checks every delivered event against
+// the previous one (also across calls); a decreasing events/t is an error
+// naming the element. Equal stamps are delivered unchanged. |t| and
+// |t_offset + t| must stay below 9e15 us (else an error naming the element);
+// a dataset whose chunks are not all stored (it would read as fill values)
+// and an ms_to_idx longer than the time span needs are refused at Open. The
+// sensor size is not known here: the sequence readers (DSEC, the project's
+// folder) check pixels.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -76,6 +85,14 @@ Status OpenDataset(Id file, const std::string& file_name, const std::string& nam
 // given rank; returns its dims.
 Status CheckDataset(Id ds, const std::string& file_name, const std::string& name, bool want_float, int rank,
                     std::vector<uint64_t>* dims);
+// Refuses a non-empty dataset with nothing stored in the file (it would read
+// as fill values: never written, or a damaged file).
+Status CheckStored(Id ds, const std::string& file_name, const std::string& name);
+// For a dataset loaded whole: CheckStored, and refuses one that declares far
+// more bytes than it stores (> 2048:1, beyond deflate's limit) or > 2^40
+// bytes, so memory and time follow the file's size.
+Status CheckLoadable(Id ds, const std::string& file_name, const std::string& name, uint64_t elements,
+                     uint64_t element_bytes);
 // Reads elements [begin, begin + count) of a 1-D dataset into buf (converted
 // to mem_type).
 Status ReadRange1D(Id ds, Id mem_type, uint64_t begin, uint64_t count, void* buf,
@@ -122,6 +139,7 @@ class H5EventReader : public EventSource {
 
   Status ReadUntil(int64_t t_end_ns, EventStream* out) override;
   bool Done() const override { return cursor_ >= n_; }
+  Status PeekNextTime(bool* has, int64_t* t_ns) override;
 
   uint64_t size() const { return n_; }
   // Times of the first / last event (t_offset if empty).
@@ -143,11 +161,15 @@ class H5EventReader : public EventSource {
   // file, narrowed by ms_to_idx).
   Status LowerBound(int64_t t_us_rel, uint64_t* idx);
   Status ReadT(uint64_t i, int64_t* t_us_rel);
+  Status CheckT(uint64_t i, int64_t t_us_rel) const;
+  // Reads [begin, end), checking order against and updating *last_t_rel.
+  Status ReadRange(uint64_t begin, uint64_t end, int64_t* last_t_rel, EventStream* out);
 
   std::string path_;
   h5::Handle file_, dx_, dy_, dt_, dp_;
   uint64_t n_ = 0;
   uint64_t cursor_ = 0;
+  int64_t last_t_rel_ = INT64_MIN;  // of the last event ReadUntil delivered
   int64_t t_offset_us_ = 0;
   int64_t t_first_ns_ = 0, t_last_ns_ = 0;
   std::vector<uint64_t> ms_to_idx_;
@@ -155,5 +177,10 @@ class H5EventReader : public EventSource {
   std::vector<uint16_t> xbuf_, ybuf_;
   std::vector<uint8_t> pbuf_;
 };
+
+// Wraps a reader so that every delivered event is checked against the sensor
+// size: a pixel outside width x height is an error naming the file and the
+// element (a damaged file must not hand out-of-image pixels to consumers).
+std::unique_ptr<EventSource> CheckPixels(std::unique_ptr<H5EventReader> reader, int width, int height);
 
 }  // namespace evtrack

@@ -15,6 +15,7 @@ namespace evtrack {
 namespace {
 
 constexpr hsize_t kSliceRows = 65536;
+constexpr double kMaxAbsSec = 9e9;  // |t| beyond this does not fit int64 ns
 
 bool IsFile(const std::string& p) {
   struct stat st;
@@ -43,7 +44,17 @@ Status ReadRows(hid_t ds, hsize_t r0, hsize_t n, const std::vector<uint64_t>& di
 Status OpenFloatDataset(hid_t file, const std::string& path, const std::string& name, int rank,
                         h5::Handle* ds, std::vector<uint64_t>* dims) {
   EVTRACK_RETURN_IF_ERROR(h5::OpenDataset(file, path, name, ds));
-  return h5::CheckDataset(ds->get(), path, name, /*want_float=*/true, rank, dims);
+  EVTRACK_RETURN_IF_ERROR(h5::CheckDataset(ds->get(), path, name, /*want_float=*/true, rank, dims));
+  return h5::CheckStored(ds->get(), path, name);
+}
+
+// For datasets read whole (stamps, poses): as OpenFloatDataset, and bounded.
+Status OpenLoadableFloatDataset(hid_t file, const std::string& path, const std::string& name, int rank,
+                                h5::Handle* ds, std::vector<uint64_t>* dims) {
+  EVTRACK_RETURN_IF_ERROR(OpenFloatDataset(file, path, name, rank, ds, dims));
+  uint64_t n = 1;
+  for (uint64_t d : *dims) n = d != 0 && n > (uint64_t{1} << 40) / d ? (uint64_t{1} << 40) : n * d;
+  return h5::CheckLoadable(ds->get(), path, name, n, 8);
 }
 
 class MvsecEventSource : public EventSource {
@@ -71,27 +82,24 @@ class MvsecEventSource : public EventSource {
   Status TimeOfRow(hsize_t i, int64_t* t_ns) {
     double row[4];
     EVTRACK_RETURN_IF_ERROR(ReadRows(ds_.get(), i, 1, dims_, row, path_, name_));
-    if (!std::isfinite(row[2])) return Status::Error(Where(i) + "non-finite timestamp");
-    *t_ns = SecToNs(row[2]);
-    return Status::Ok();
+    return StampOf(i, row[2], t_ns);
   }
   uint64_t size() const { return n_; }
 
+  Status PeekNextTime(bool* has, int64_t* t_ns) override {
+    if (buf_pos_ == buf_rows_ && next_ < n_) EVTRACK_RETURN_IF_ERROR(Fill());
+    *has = buf_pos_ < buf_rows_;
+    if (*has) EVTRACK_RETURN_IF_ERROR(StampOf(buf_row0_ + buf_pos_, buf_[4 * buf_pos_ + 2], t_ns));
+    return Status::Ok();
+  }
+
   Status ReadUntil(int64_t t_end_ns, EventStream* out) override {
     while (next_ < n_ || buf_pos_ < buf_rows_) {
-      if (buf_pos_ == buf_rows_) {
-        const hsize_t n = std::min<hsize_t>(kSliceRows, n_ - next_);
-        buf_.resize(n * 4);
-        EVTRACK_RETURN_IF_ERROR(ReadRows(ds_.get(), next_, n, dims_, buf_.data(), path_, name_));
-        buf_row0_ = next_;
-        buf_rows_ = n;
-        buf_pos_ = 0;
-        next_ += n;
-      }
+      if (buf_pos_ == buf_rows_) EVTRACK_RETURN_IF_ERROR(Fill());
       for (; buf_pos_ < buf_rows_; ++buf_pos_) {
         const double* r = &buf_[4 * buf_pos_];
-        if (!std::isfinite(r[2])) return Status::Error(Where(buf_row0_ + buf_pos_) + "non-finite timestamp");
-        const int64_t t = SecToNs(r[2]);
+        int64_t t = 0;
+        EVTRACK_RETURN_IF_ERROR(StampOf(buf_row0_ + buf_pos_, r[2], &t));
         if (t >= t_end_ns) return Status::Ok();
         if (t < last_t_)
           return Status::Error(Where(buf_row0_ + buf_pos_) + "timestamp " + FormatSec9(t) +
@@ -113,6 +121,23 @@ class MvsecEventSource : public EventSource {
   bool Done() const override { return next_ >= n_ && buf_pos_ >= buf_rows_; }
 
  private:
+  Status Fill() {
+    const hsize_t n = std::min<hsize_t>(kSliceRows, n_ - next_);
+    buf_.resize(n * 4);
+    EVTRACK_RETURN_IF_ERROR(ReadRows(ds_.get(), next_, n, dims_, buf_.data(), path_, name_));
+    buf_row0_ = next_;
+    buf_rows_ = n;
+    buf_pos_ = 0;
+    next_ += n;
+    return Status::Ok();
+  }
+  Status StampOf(hsize_t row, double t_s, int64_t* t_ns) const {
+    if (!std::isfinite(t_s)) return Status::Error(Where(row) + "non-finite timestamp");
+    if (std::fabs(t_s) > kMaxAbsSec)
+      return Status::Error(Where(row) + "timestamp " + std::to_string(t_s) + " s is outside +-9e9 s");
+    *t_ns = SecToNs(t_s);
+    return Status::Ok();
+  }
   std::string Where(hsize_t row) const {
     return path_ + ": dataset '" + name_ + "', row " + std::to_string(row) + ": ";
   }
@@ -133,18 +158,23 @@ class MvsecDepth : public DepthSource {
     d->path_ = path;
     EVTRACK_RETURN_IF_ERROR(h5::OpenFileReadOnly(path, &d->file_));
     EVTRACK_RETURN_IF_ERROR(OpenFloatDataset(d->file_.get(), path, kImages, 3, &d->ds_, &d->dims_));
+    if (d->dims_[1] == 0 || d->dims_[2] == 0 || d->dims_[1] > 65535 || d->dims_[2] > 65535)
+      return Status::Error(path + ": '" + std::string(kImages) + "' frames are " +
+                           std::to_string(d->dims_[2]) + " x " + std::to_string(d->dims_[1]) +
+                           " (expected 1 .. 65535 pixels a side)");
+    EVTRACK_RETURN_IF_ERROR(h5::CheckLoadable(d->ds_.get(), path, kImages, d->dims_[1] * d->dims_[2], 8));
     h5::Handle ts;
     std::vector<uint64_t> tdims;
-    EVTRACK_RETURN_IF_ERROR(OpenFloatDataset(d->file_.get(), path, kStamps, 1, &ts, &tdims));
+    EVTRACK_RETURN_IF_ERROR(OpenLoadableFloatDataset(d->file_.get(), path, kStamps, 1, &ts, &tdims));
     if (tdims[0] != d->dims_[0])
       return Status::Error(path + ": '" + std::string(kStamps) + "' has " + std::to_string(tdims[0]) +
                            " stamps for " + std::to_string(d->dims_[0]) + " depth images");
     std::vector<double> t(tdims[0]);
     EVTRACK_RETURN_IF_ERROR(ReadRows(ts.get(), 0, tdims[0], tdims, t.data(), path, kStamps));
     for (size_t i = 0; i < t.size(); ++i) {
-      if (!std::isfinite(t[i]))
+      if (!std::isfinite(t[i]) || std::fabs(t[i]) > kMaxAbsSec)
         return Status::Error(path + ": '" + std::string(kStamps) + "' row " + std::to_string(i) +
-                             " is not finite");
+                             " is not finite or outside +-9e9 s");
       d->stamps_.push_back(SecToNs(t[i]));
     }
     *out = std::move(d);
@@ -217,8 +247,8 @@ Status ReadMvsecPoses(const std::string& path, Trajectory* gt) {
   h5::Handle file, pose, ts;
   EVTRACK_RETURN_IF_ERROR(h5::OpenFileReadOnly(path, &file));
   std::vector<uint64_t> pdims, tdims;
-  EVTRACK_RETURN_IF_ERROR(OpenFloatDataset(file.get(), path, "davis/left/pose", 3, &pose, &pdims));
-  EVTRACK_RETURN_IF_ERROR(OpenFloatDataset(file.get(), path, "davis/left/pose_ts", 1, &ts, &tdims));
+  EVTRACK_RETURN_IF_ERROR(OpenLoadableFloatDataset(file.get(), path, "davis/left/pose", 3, &pose, &pdims));
+  EVTRACK_RETURN_IF_ERROR(OpenLoadableFloatDataset(file.get(), path, "davis/left/pose_ts", 1, &ts, &tdims));
   if (pdims[1] != 4 || pdims[2] != 4)
     return Status::Error(path + ": dataset 'davis/left/pose' must be N x 4 x 4");
   if (tdims[0] != pdims[0])
@@ -233,6 +263,8 @@ Status ReadMvsecPoses(const std::string& path, Trajectory* gt) {
     for (int k = 0; k < 16; ++k) M(k / 4, k % 4) = T[16 * i + k];
     const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
     if (!M.allFinite() || !std::isfinite(t[i])) continue;  // MVSEC marks missing poses with NaN
+    if (std::fabs(t[i]) > kMaxAbsSec)
+      return Status::Error(path + ": 'davis/left/pose_ts' row " + std::to_string(i) + " is outside +-9e9 s");
     if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-3 || R.determinant() < 0)
       return Status::Error(path + ": 'davis/left/pose' row " + std::to_string(i) +
                            " is not a rigid transform");

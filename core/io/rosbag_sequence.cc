@@ -6,6 +6,7 @@
 #include "core/io/calib_readers.h"
 #include "core/io/ros_msgs.h"
 #include "core/io/tum.h"
+#include "core/time.h"
 
 namespace evtrack {
 
@@ -91,9 +92,33 @@ class BagEventSource : public EventSource {
       pending_.KeepLatest(pending_.size() - head_);
       head_ = 0;
     }
+    // Overlapping messages are merged only while not delivered: an event
+    // older than one already handed out is an error, never a silent reorder.
+    const int64_t* td = out->t_ns().data();
+    for (size_t i = out0; i < out->size(); ++i) {
+      if (td[i] < last_t_) {
+        const std::string msg = cursor_->index().path + ": event " + std::to_string(delivered_ + i - out0) +
+                                " (t " + FormatSec9(td[i]) + " s) is older than an event already read (t " +
+                                FormatSec9(last_t_) +
+                                " s): messages overlap in time by more than one message";
+        out->Truncate(out0);
+        return Status::Error(msg);
+      }
+      last_t_ = td[i];
+    }
+    delivered_ += out->size() - out0;
     return Status::Ok();
   }
   bool Done() const override { return cursor_done_ && head_ == pending_.size(); }
+  Status PeekNextTime(bool* has, int64_t* t_ns) override {
+    if (head_ == pending_.size() && !cursor_done_) {
+      EventStream none;
+      EVTRACK_RETURN_IF_ERROR(ReadUntil(INT64_MIN, &none));  // decodes the next message into pending_
+    }
+    *has = head_ < pending_.size();
+    if (*has) *t_ns = pending_.t_ns()[head_];
+    return Status::Ok();
+  }
 
  private:
   static void TruncateTo(EventStream* s, size_t n) { s->Truncate(n); }
@@ -152,6 +177,8 @@ class BagEventSource : public EventSource {
   size_t head_ = 0;
   bool cursor_done_ = false;
   bool unsorted_ = false;
+  int64_t last_t_ = INT64_MIN;  // of the last event delivered
+  uint64_t delivered_ = 0;
 };
 
 class BagSequence : public Sequence {

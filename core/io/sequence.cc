@@ -1,5 +1,6 @@
 #include "core/io/sequence.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <mutex>
 
@@ -16,6 +17,31 @@ size_t DepthSource::Nearest(int64_t t) const {
     }
   }
   return best;
+}
+
+Status ForEachEventChunk(EventSource* src, int64_t t_begin_ns, int64_t step_ns,
+                         const std::function<Status(const EventStream& chunk)>& fn, int64_t t_stop_ns) {
+  if (step_ns <= 0) step_ns = 1;
+  EventStream chunk;
+  int64_t t = t_begin_ns;
+  bool peek = true;  // at the start and after an empty chunk
+  while (!src->Done() && t < t_stop_ns) {
+    if (peek) {
+      bool has = false;
+      int64_t next = 0;
+      EVTRACK_RETURN_IF_ERROR(src->PeekNextTime(&has, &next));
+      if (has && next > t) t = next;  // jump over a stretch without events
+    }
+    if (t >= t_stop_ns) break;
+    const int64_t t_end = std::min(t_stop_ns, t > INT64_MAX - step_ns ? INT64_MAX : t + step_ns);
+    chunk.Clear();
+    EVTRACK_RETURN_IF_ERROR(src->ReadUntil(t_end, &chunk));
+    if (!chunk.empty()) EVTRACK_RETURN_IF_ERROR(fn(chunk));
+    peek = chunk.empty();
+    if (t_end == INT64_MAX) break;
+    t = t_end;
+  }
+  return Status::Ok();
 }
 
 namespace {

@@ -10,6 +10,7 @@
 // Events: raw pixels of each camera (rectify with rig().RectifyPixel unless
 // rig().events_rectified). Ground truth: T_world_leftcam of the RAW left camera.
 // Depth: rectified left camera, metres along the optical axis, 0 = no surface.
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -24,6 +25,14 @@ namespace evtrack {
 
 // One camera's events, delivered in time order chunk by chunk, so memory
 // stays bounded for any sequence length.
+//
+// Ordering and range policy (every reader; docs in each reader's header):
+// a timestamp smaller than the previous event's is an error naming the file
+// and the line / element / message (a bag's overlapping messages are the one
+// documented repair: they are merged in time order); equal timestamps and
+// repeated identical events are legal (a sensor emits many events per
+// microsecond) and are delivered unchanged; a pixel outside the sensor, a
+// non-finite or out-of-range (beyond +-9.2e9 s) stamp is an error.
 class EventSource {
  public:
   virtual ~EventSource() = default;
@@ -32,7 +41,24 @@ class EventSource {
   virtual Status ReadUntil(int64_t t_end_ns, EventStream* out) = 0;
   // True once every event has been delivered.
   virtual bool Done() const = 0;
+  // Stamp of the next event ReadUntil would deliver (*has = false at the end
+  // or if the source cannot tell), reading ahead at most one block. Lets
+  // callers jump over empty stretches of time.
+  virtual Status PeekNextTime(bool* has, int64_t* t_ns) {
+    (void)t_ns;
+    *has = false;
+    return Status::Ok();
+  }
 };
+
+// Reads *src from t_begin_ns to its end in chunks of at most step_ns of event
+// time, calling fn(chunk) for each non-empty chunk. Stretches without events
+// are jumped over (PeekNextTime), so the work follows the number of events,
+// not the time span (one stray stamp years ahead costs one step). Stops early
+// (successfully) at the first chunk starting at or after t_stop_ns.
+Status ForEachEventChunk(EventSource* src, int64_t t_begin_ns, int64_t step_ns,
+                         const std::function<Status(const EventStream& chunk)>& fn,
+                         int64_t t_stop_ns = INT64_MAX);
 
 // Ground-truth depth frames (rectified left camera, row-major H x W).
 class DepthSource {

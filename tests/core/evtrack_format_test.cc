@@ -38,14 +38,14 @@ std::string ReadBytes(const std::string& path) {
 }
 
 // Whole-microsecond events from an epoch-scale start, with bursts and gaps.
-EventStream RandomEvents(size_t n, int64_t t0_ns, uint64_t seed) {
+EventStream RandomEvents(size_t n, int64_t t0_ns, uint64_t seed, int width = 346, int height = 260) {
   std::mt19937_64 rng(seed);
   EventStream s;
   int64_t t = t0_ns;
   for (size_t i = 0; i < n; ++i) {
     const uint64_t r = rng();
     t += (r % 7 == 0) ? static_cast<int64_t>(r % 3000) * 1000 : static_cast<int64_t>(r % 3) * 1000;
-    s.Append(static_cast<uint16_t>(rng() % 346), static_cast<uint16_t>(rng() % 260), t, rng() & 1);
+    s.Append(static_cast<uint16_t>(rng() % width), static_cast<uint16_t>(rng() % height), t, rng() & 1);
   }
   return s;
 }
@@ -348,8 +348,8 @@ TEST(CalibYaml, ErrorsNameTheFileAndTheKey) {
 std::string WriteTinyFolder(const std::string& dir, EventStream* left, EventStream* right, Trajectory* gt) {
   const StereoRig rig = StereoRig::Rectified(64, 48, 50, 32, 24, 0.1);
   const int64_t t0 = 1600000000000000000LL;
-  *left = RandomEvents(30000, t0, 21);
-  *right = RandomEvents(25000, t0, 22);
+  *left = RandomEvents(30000, t0, 21, 64, 48);  // inside the sensor: readers check it
+  *right = RandomEvents(25000, t0, 22, 64, 48);
   for (int k = 0; k <= 200; ++k)
     gt->Append(t0 + k * 5000000LL,
                SE3(ExpSO3(Eigen::Vector3d(0, 0.001 * k, 0)), Eigen::Vector3d(0.01 * k, 0, 0)));
