@@ -1,6 +1,8 @@
 #pragma once
 // Child processes for the sweep: spawn argv with stdout+stderr appended to a
-// log file, wait for any of them. POSIX only (posix_spawn / waitpid).
+// log file, wait for any of them. Linux (fork + exec, waitpid): a child is
+// killed by the kernel when the process that started it dies (even by
+// kill -9), so an interrupted sweep leaves no run behind still writing.
 #include <sys/types.h>
 
 #include <string>

@@ -1,10 +1,14 @@
 #include "solvers/study/sweep_runner.h"
 
+#include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -59,13 +63,38 @@ Status GroundTruthFor(const SweepConfig& c, const SweepRunOptions& o, const Swee
   return Status::Ok();
 }
 
+// Removes "<dir>.tmp.<pid>" attempts left by sweeps that are gone (killed,
+// or this process); attempts of a live sweep on the same folder are kept.
 void RemoveStaleAttempts(const fs::path& final_dir) {
   std::error_code ec;
   const fs::path parent = final_dir.parent_path();
   if (!fs::exists(parent, ec)) return;
   const std::string prefix = final_dir.filename().string() + ".tmp.";
-  for (const auto& e : fs::directory_iterator(parent, ec))
-    if (e.path().filename().string().rfind(prefix, 0) == 0) fs::remove_all(e.path(), ec);
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    const bool owner_alive = pid > 0 && pid != getpid() && (kill(pid, 0) == 0 || errno == EPERM);
+    if (!owner_alive) fs::remove_all(e.path(), ec);
+  }
+}
+
+// Free bytes for unprivileged writers on the file system holding `dir`.
+bool FreeBytes(const std::string& dir, uint64_t* bytes) {
+  struct statvfs st;
+  if (statvfs(dir.c_str(), &st) != 0) return false;
+  *bytes = static_cast<uint64_t>(st.f_bavail) * st.f_frsize;
+  return true;
+}
+
+// A sweep stops (keeping every finished run) when its disk is full: below
+// this, failures are most likely the disk's, not the tracker's.
+constexpr uint64_t kMinFreeBytes = 256 * 1024;
+
+Status DiskFullError(const std::string& out_dir, uint64_t free_bytes, size_t finished) {
+  return Status::Error(out_dir + ": the disk is full (" + std::to_string(free_bytes / 1024) +
+                       " KiB free): the sweep stopped; the " + std::to_string(finished) +
+                       " finished run(s) are kept. Free some space and rerun the same command to resume");
 }
 
 struct Attempt {
@@ -243,6 +272,8 @@ Status WriteSweepJson(const SweepConfig& c, const std::string& out_dir, size_t j
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) return Status::Error(out_dir + ": cannot create folder: " + ec.message());
+  if (access(out_dir.c_str(), W_OK) != 0)
+    return Status::Error(out_dir + ": the output folder is not writable: " + std::strerror(errno));
   const std::time_t now = std::time(nullptr);
   char when[64];
   std::strftime(when, sizeof(when), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
@@ -272,6 +303,7 @@ Status RunSweep(const SweepConfig& c, const SweepRunOptions& o, SweepSummary* su
   sum.total = jobs.size();
   std::vector<const SweepJob*> pending;
   for (const SweepJob& j : jobs) {
+    RemoveStaleAttempts(fs::path(o.out_dir) / j.rel_dir);  // of sweeps killed before
     if (IsJobDone(o.out_dir, j)) {
       ++sum.skipped;
     } else {
@@ -301,8 +333,13 @@ Status RunSweep(const SweepConfig& c, const SweepRunOptions& o, SweepSummary* su
   std::map<pid_t, Attempt> running;
   size_t next = 0, done = 0;
   Status first_error;
-  while (next < pending.size() || !running.empty()) {
-    while (next < pending.size() && static_cast<int>(running.size()) < o.jobs) {
+  uint64_t free_bytes = 0;
+  // After a failure: a full disk stops the sweep (no new runs; the ones in
+  // flight finish), so a full disk never turns into a table of failed runs.
+  auto disk_full = [&] { return FreeBytes(o.out_dir, &free_bytes) && free_bytes < kMinFreeBytes; };
+  bool stop = false;
+  while ((next < pending.size() && !stop) || !running.empty()) {
+    while (!stop && next < pending.size() && static_cast<int>(running.size()) < o.jobs) {
       const SweepJob& j = *pending[next++];
       Attempt a;
       std::vector<std::string> argv;
@@ -314,6 +351,7 @@ Status RunSweep(const SweepConfig& c, const SweepRunOptions& o, SweepSummary* su
         sum.error_messages.push_back(j.sequence + " / " + j.column + " / trial " + std::to_string(j.trial) +
                                      ": " + s.message());
         ++done;
+        if (disk_full()) stop = true;
         continue;
       }
       running.emplace(pid, std::move(a));
@@ -346,10 +384,12 @@ Status RunSweep(const SweepConfig& c, const SweepRunOptions& o, SweepSummary* su
       sum.error_messages.push_back(error);
       if (o.progress && !tty)
         std::fprintf(stderr, "[%zu/%zu] ERROR %s\n", done, pending.size(), error.c_str());
+      if (disk_full()) stop = true;
     }
     bar.Update(static_cast<int64_t>(done));
   }
   bar.Finish();
+  if (stop) return DiskFullError(o.out_dir, free_bytes, sum.skipped + sum.ran);
   sum.jobs = jobs;
   *summary = sum;
   return Status::Ok();

@@ -10,10 +10,17 @@
 //                                        exited non-zero (re-run on resume)
 //
 // Atomicity: a run is produced in "<dir>.tmp.<pid>" and renamed to <dir>
-// only after result.json is written, so a killed sweep leaves no half run
-// that counts. Resume: a run whose result.json exists with the same job key
-// (hash of effective config, sequence, seeds, durations, eval options) is
-// skipped; a run folder with another key is stale and re-run.
+// only after result.json is written, so a killed sweep (kill -9 included:
+// its tracker processes die with it) leaves no half run that counts; the
+// next sweep removes attempts whose sweep process is gone. Resume: a run
+// whose result.json exists with the same job key (hash of effective config,
+// sequence, seeds, durations, eval options) is skipped; a run folder with
+// another key is stale and re-run (tests/apps/sweep_kill_test.cc kills a
+// sweep at random points and checks the tables against an uninterrupted one).
+// Out of space: when a run fails and fewer than 256 KiB are free, the sweep
+// starts no new run, lets the running ones end and returns an error saying
+// so; finished runs are kept. An output folder that cannot be created or
+// written is an error before any run starts.
 //
 // The tracker command is a prefix (default {"evtrack", "track"}) so tests can
 // substitute a script that honours the same CLI contract.
@@ -67,8 +74,8 @@ std::vector<std::string> TrackCommand(const SweepConfig& config, const SweepRunO
 bool IsJobDone(const std::string& out_dir, const SweepJob& job, RunResult* result = nullptr);
 
 // Runs every job not yet done. Returns an error only for problems of the
-// sweep itself (bad output folder, ground truth unreadable); failed runs are
-// counted in *summary.
+// sweep itself (bad output folder, full disk, ground truth unreadable);
+// failed runs are counted in *summary.
 Status RunSweep(const SweepConfig& config, const SweepRunOptions& options, SweepSummary* summary);
 
 // Runs one job in this process's child (for job lists / Slurm arrays).
