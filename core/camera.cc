@@ -1,5 +1,6 @@
 #include "core/camera.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <opencv2/calib3d.hpp>
@@ -76,6 +77,28 @@ Eigen::Vector2d PinholeCamera::Distort(const Eigen::Vector2d& xn) const {
 
 Eigen::Vector2d PinholeCamera::Undistort(const Eigen::Vector2d& xd) const {
   if (distortion == DistortionModel::kNone) return xd;
+  if (distortion == DistortionModel::kEquidistant) {
+    // Kannala-Brandt: theta_d = theta (1 + k1 theta^2 + ... + k4 theta^8) is
+    // radial only: Newton on theta, then x_n = x_d tan(theta) / theta_d.
+    const double thd = std::min(xd.norm(), M_PI / 2);
+    if (thd < 1e-12) return xd;
+    const double k1 = coeffs[0], k2 = coeffs[1], k3 = coeffs[2], k4 = coeffs[3];
+    double th = thd;
+    for (int it = 0; it < 50; ++it) {
+      const double t2 = th * th;
+      const double f = th * (1 + t2 * (k1 + t2 * (k2 + t2 * (k3 + t2 * k4)))) - thd;
+      const double df = 1 + t2 * (3 * k1 + t2 * (5 * k2 + t2 * (7 * k3 + t2 * 9 * k4)));
+      const double step = f / df;
+      th -= step;
+      if (std::abs(step) < 1e-15) break;
+    }
+    const double t2 = th * th;
+    const double residual = th * (1 + t2 * (k1 + t2 * (k2 + t2 * (k3 + t2 * k4)))) - thd;
+    if (!(th >= 0 && th < M_PI / 2) || !(std::abs(residual) < 1e-9))
+      return Eigen::Vector2d(std::numeric_limits<double>::quiet_NaN(),
+                             std::numeric_limits<double>::quiet_NaN());
+    return xd.normalized() * std::tan(th);
+  }
   // Gauss-Newton on Distort(xn) = xd with a numeric Jacobian.
   Eigen::Vector2d xn = xd;
   for (int it = 0; it < 30; ++it) {

@@ -43,7 +43,9 @@ struct PinholeCamera {
 
   // Normalised (z = 1) coordinates <-> distorted normalised coordinates.
   Eigen::Vector2d Distort(const Eigen::Vector2d& xn) const;
-  // Iterative inverse of Distort (converges for the usual lens ranges).
+  // Inverse of Distort: radtan by Gauss-Newton (converges for the usual lens
+  // ranges); equidistant by Newton on the incidence angle theta (NaN if no
+  // theta in [0, pi/2) gives xd: a pixel outside the lens' image circle).
   Eigen::Vector2d Undistort(const Eigen::Vector2d& xd) const;
 
   // Camera-frame point -> pixel (distortion applied). z must be > 0.
