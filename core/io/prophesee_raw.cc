@@ -372,6 +372,20 @@ Status PropheseeRawReader::ReadUntil(int64_t t_end_ns, EventStream* out) {
   return Status::Ok();
 }
 
+Status PropheseeRawReader::PeekNextTime(bool* has, int64_t* t_ns) {
+  // Decode until something is pending (sorting like ReadUntil would).
+  EventStream none;
+  while (head_ == pending_.size() && !eof_) EVTRACK_RETURN_IF_ERROR(ReadUntil(INT64_MIN, &none));
+  if (head_ < pending_.size()) {
+    int64_t t = pending_.t_ns()[head_];
+    *t_ns = std::max(t, last_delivered_ns_);
+    *has = true;
+  } else {
+    *has = false;
+  }
+  return Status::Ok();
+}
+
 std::vector<std::string> PropheseeRawSummary::Notes(const std::string& path,
                                                     const PropheseeRawHeader& header) const {
   std::vector<std::string> n;

@@ -61,6 +61,7 @@ class PropheseeRawReader : public EventSource {
 
   Status ReadUntil(int64_t t_end_ns, EventStream* out) override;
   bool Done() const override { return eof_ && head_ == pending_.size(); }
+  Status PeekNextTime(bool* has, int64_t* t_ns) override;
 
   // Decodes the next chunk of the file (in stream order, unsorted), appending
   // to *out and, unless null, the triggers to *triggers. *eof once the file

@@ -344,13 +344,22 @@ TEST(PropheseeRaw, SequenceCountsNotesAndTruncatedWord) {
   // Events through the EventSource, in two slices.
   std::unique_ptr<EventSource> src;
   ASSERT_TRUE(seq->OpenEvents(CameraSide::kLeft, &src).ok());
+  bool has = false;
+  int64_t next = 0;
+  ASSERT_TRUE(src->PeekNextTime(&has, &next).ok());
+  EXPECT_TRUE(has);
+  EXPECT_EQ(next, 1029000);
   EventStream a;
   ASSERT_TRUE(src->ReadUntil(1087000, &a).ok());
   EXPECT_EQ(a.size(), 1u);
+  ASSERT_TRUE(src->PeekNextTime(&has, &next).ok());
+  EXPECT_EQ(next, 1087000);
   ASSERT_TRUE(src->ReadUntil(INT64_MAX, &a).ok());
   EXPECT_TRUE(src->Done());
   ASSERT_EQ(a.size(), 4u);
   ExpectEvent(a, 3, 1, 1, (int64_t{1} << 34) + 65, 0);
+  ASSERT_TRUE(src->PeekNextTime(&has, &next).ok());
+  EXPECT_FALSE(has);
   EXPECT_FALSE(seq->OpenEvents(CameraSide::kRight, &src).ok());
 }
 
