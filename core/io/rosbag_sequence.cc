@@ -15,7 +15,12 @@ namespace {
 constexpr char kEventArray[] = "dvs_msgs/EventArray";
 constexpr char kEventPacket[] = "event_camera_msgs/EventPacket";
 
-bool IsEventType(const std::string& t) { return t == kEventArray || t == kEventPacket; }
+// VECtor's prophesee_event_msgs/EventArray (ROS1 prophesee_ros_wrapper) has
+// dvs_msgs' layout and md5 sum; a connection with another md5 is refused.
+constexpr char kPropheseeArray[] = "prophesee_event_msgs/EventArray";
+constexpr char kEventArrayMd5[] = "5e8beee5a6c107e504c2e78903c224b8";
+bool IsEventArray(const std::string& t) { return t == kEventArray || t == kPropheseeArray; }
+bool IsEventType(const std::string& t) { return IsEventArray(t) || t == kEventPacket; }
 bool IsPoseType(const std::string& t) { return t == "geometry_msgs/PoseStamped" || t == "nav_msgs/Odometry"; }
 
 std::string MsgWhere(const BagIndex& idx, const BagMessage& m) {
@@ -134,7 +139,12 @@ class BagEventSource : public EventSource {
     EventStream& pending_ = *dst;  // (named as the buffer it usually is)
     const size_t before = pending_.size();
     uint32_t w = width_, h = height_;
-    if (m.connection->type == kEventArray) {
+    if (IsEventArray(m.connection->type)) {
+      if (m.connection->type == kPropheseeArray && !m.connection->md5sum.empty() &&
+          m.connection->md5sum != "*" && m.connection->md5sum != kEventArrayMd5)
+        return Status::Error(MsgWhere(cursor_->index(), m) + "prophesee_event_msgs/EventArray with md5sum " +
+                             m.connection->md5sum + " (expected " + kEventArrayMd5 +
+                             ", the ROS1 layout of dvs_msgs/EventArray): unknown message layout");
       EventArrayInfo info;
       const Status s = DecodeEventArray(m.data, m.size, &pending_, &info);
       if (!s.ok()) return Status::Error(MsgWhere(cursor_->index(), m) + s.message());
@@ -360,7 +370,7 @@ class BagSequence : public Sequence {
     EVTRACK_RETURN_IF_ERROR(bag.OpenCursor(f, &cur));
     BagMessage m;
     if (!cur->Next(&m)) return cur->status();
-    if (m.connection->type == kEventArray) {
+    if (IsEventArray(m.connection->type)) {
       EventStream tmp;
       EventArrayInfo info;
       const Status s = DecodeEventArray(m.data, m.size, &tmp, &info);

@@ -3,8 +3,8 @@
 // the Sequence interface.
 //
 // Events: the dataset config's topics (default /davis/left/events,
-// /davis/right/events), dvs_msgs/EventArray or event_camera_msgs/EventPacket
-// (evt3); when the configured topic is absent, the event topic whose name
+// /davis/right/events), dvs_msgs/EventArray, prophesee_event_msgs/EventArray
+// (VECtor; the same layout) or event_camera_msgs/EventPacket (evt3); when the configured topic is absent, the event topic whose name
 // contains "left" (resp. "right"), or the only event topic (then monocular).
 // Each EventSource streams the bag chunk by chunk; events outside the sensor
 // (width x height) are an error naming the message. Messages of one topic
