@@ -269,13 +269,15 @@ Status WriteH5Events(const std::string& path, const EventStream& events, int64_t
 
 // ---------------------------------------------------------------- reader
 
-Status H5EventReader::Open(const std::string& path, std::unique_ptr<H5EventReader>* out) {
+Status H5EventReader::Open(const std::string& path, const H5EventLayout& layout,
+                           std::unique_ptr<H5EventReader>* out) {
   std::unique_ptr<H5EventReader> r(new H5EventReader());
+  r->layout_ = layout;
   r->path_ = path;
   EVTRACK_RETURN_IF_ERROR(h5::OpenFileReadOnly(path, &r->file_));
   const hid_t f = r->file_.get();
   std::vector<uint64_t> dims;
-  const char* names[4] = {"events/x", "events/y", "events/t", "events/p"};
+  const std::string names[4] = {layout.x, layout.y, layout.t, layout.p};
   h5::Handle* handles[4] = {&r->dx_, &r->dy_, &r->dt_, &r->dp_};
   uint64_t n = 0;
   for (int i = 0; i < 4; ++i) {
@@ -284,26 +286,28 @@ Status H5EventReader::Open(const std::string& path, std::unique_ptr<H5EventReade
     if (i == 0) n = dims[0];
     if (dims[0] != n)
       return Status::Error(path + ": dataset '" + names[i] + "' has " + std::to_string(dims[0]) +
-                           " elements but 'events/x' has " + std::to_string(n));
+                           " elements but '" + layout.x + "' has " + std::to_string(n));
   }
   r->n_ = n;
   // t_offset: scalar (or 1-element) integer; absent -> 0.
-  if (H5Lexists(f, "t_offset", H5P_DEFAULT) > 0) {
+  if (!layout.t_offset.empty() && H5Lexists(f, layout.t_offset.c_str(), H5P_DEFAULT) > 0) {
     h5::Handle d;
-    EVTRACK_RETURN_IF_ERROR(h5::OpenDataset(f, path, "t_offset", &d));
+    EVTRACK_RETURN_IF_ERROR(h5::OpenDataset(f, path, layout.t_offset, &d));
     h5::Handle type(H5Dget_type(d.get()), H5Tclose);
     if (H5Tget_class(type.get()) != H5T_INTEGER)
-      return Status::Error(path + ": dataset 't_offset' has the wrong type (expected integer)");
+      return Status::Error(path + ": dataset '" + layout.t_offset +
+                           "' has the wrong type (expected integer)");
     h5::Handle space(H5Dget_space(d.get()), H5Sclose);
     if (H5Sget_simple_extent_npoints(space.get()) != 1)
-      return Status::Error(path + ": dataset 't_offset' must hold exactly one value");
+      return Status::Error(path + ": dataset '" + layout.t_offset + "' must hold exactly one value");
     int64_t off = 0;
     if (H5Dread(d.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &off) < 0)
-      return Status::Error(path + ": cannot read dataset 't_offset' (file truncated or damaged?)");
+      return Status::Error(path + ": cannot read dataset '" + layout.t_offset +
+                           "' (file truncated or damaged?)");
     r->t_offset_us_ = off;
   }
   if (r->t_offset_us_ < -kMaxAbsUs || r->t_offset_us_ > kMaxAbsUs)
-    return Status::Error(path + ": dataset 't_offset' = " + std::to_string(r->t_offset_us_) +
+    return Status::Error(path + ": dataset '" + layout.t_offset + "' = " + std::to_string(r->t_offset_us_) +
                          " us is outside +-" + std::to_string(kMaxAbsUs) + " us");
   if (n > 0) {
     for (int i = 0; i < 4; ++i) EVTRACK_RETURN_IF_ERROR(h5::CheckStored(handles[i]->get(), path, names[i]));
@@ -313,27 +317,28 @@ Status H5EventReader::Open(const std::string& path, std::unique_ptr<H5EventReade
     EVTRACK_RETURN_IF_ERROR(r->ReadT(0, &t0));
     EVTRACK_RETURN_IF_ERROR(r->ReadT(n - 1, &t1));
     if (t1 < t0)
-      return Status::Error(path + ": dataset 'events/t' is not time-sorted (element " +
+      return Status::Error(path + ": dataset '" + layout.t + "' is not time-sorted (element " +
                            std::to_string(n - 1) + " = " + std::to_string(t1) +
                            " us is before element 0 = " + std::to_string(t0) + " us)");
   }
   r->t_first_ns_ = (r->t_offset_us_ + t0) * 1000;
   r->t_last_ns_ = (r->t_offset_us_ + t1) * 1000;
-  if (H5Lexists(f, "ms_to_idx", H5P_DEFAULT) > 0) {
+  if (!layout.ms_to_idx.empty() && H5Lexists(f, layout.ms_to_idx.c_str(), H5P_DEFAULT) > 0) {
     h5::Handle d;
-    EVTRACK_RETURN_IF_ERROR(h5::OpenDataset(f, path, "ms_to_idx", &d));
-    EVTRACK_RETURN_IF_ERROR(h5::CheckDataset(d.get(), path, "ms_to_idx", false, 1, &dims));
-    EVTRACK_RETURN_IF_ERROR(h5::CheckLoadable(d.get(), path, "ms_to_idx", dims[0], 8));
+    EVTRACK_RETURN_IF_ERROR(h5::OpenDataset(f, path, layout.ms_to_idx, &d));
+    EVTRACK_RETURN_IF_ERROR(h5::CheckDataset(d.get(), path, layout.ms_to_idx, false, 1, &dims));
+    EVTRACK_RETURN_IF_ERROR(h5::CheckLoadable(d.get(), path, layout.ms_to_idx, dims[0], 8));
     const uint64_t needed = static_cast<uint64_t>(std::max<int64_t>(0, t1)) / 1000 + 2;
     if (dims[0] > needed + 16)
-      return Status::Error(path + ": dataset 'ms_to_idx' has " + std::to_string(dims[0]) +
+      return Status::Error(path + ": dataset '" + layout.ms_to_idx + "' has " + std::to_string(dims[0]) +
                            " entries, the events' time span needs " + std::to_string(needed));
     r->ms_to_idx_.resize(dims[0]);
-    EVTRACK_RETURN_IF_ERROR(
-        h5::ReadRange1D(d.get(), H5T_NATIVE_UINT64, 0, dims[0], r->ms_to_idx_.data(), path, "ms_to_idx"));
+    EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(d.get(), H5T_NATIVE_UINT64, 0, dims[0], r->ms_to_idx_.data(),
+                                            path, layout.ms_to_idx));
     for (size_t k = 0; k < r->ms_to_idx_.size(); ++k) {
       if (r->ms_to_idx_[k] > n || (k > 0 && r->ms_to_idx_[k] < r->ms_to_idx_[k - 1]))
-        return Status::Error(path + ": dataset 'ms_to_idx' is inconsistent at entry " + std::to_string(k));
+        return Status::Error(path + ": dataset '" + layout.ms_to_idx + "' is inconsistent at entry " +
+                             std::to_string(k));
     }
   }
   *out = std::move(r);
@@ -341,13 +346,13 @@ Status H5EventReader::Open(const std::string& path, std::unique_ptr<H5EventReade
 }
 
 Status H5EventReader::ReadT(uint64_t i, int64_t* t) {
-  EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(dt_.get(), H5T_NATIVE_INT64, i, 1, t, path_, "events/t"));
+  EVTRACK_RETURN_IF_ERROR(h5::ReadRange1D(dt_.get(), H5T_NATIVE_INT64, i, 1, t, path_, layout_.t));
   return CheckT(i, *t);
 }
 
 Status H5EventReader::CheckT(uint64_t i, int64_t t) const {
   if (t < -kMaxAbsUs || t > kMaxAbsUs || t_offset_us_ + t < -kMaxAbsUs || t_offset_us_ + t > kMaxAbsUs)
-    return Status::Error(path_ + ": dataset 'events/t', element " + std::to_string(i) + ": " +
+    return Status::Error(path_ + ": dataset '" + layout_.t + "', element " + std::to_string(i) + ": " +
                          std::to_string(t) + " us (+ t_offset) is outside +-" + std::to_string(kMaxAbsUs) +
                          " us");
   return Status::Ok();
@@ -390,7 +395,7 @@ Status H5EventReader::LowerBound(int64_t t_rel, uint64_t* idx) {
   }
   tbuf_.resize(hi - lo);
   EVTRACK_RETURN_IF_ERROR(
-      h5::ReadRange1D(dt_.get(), H5T_NATIVE_INT64, lo, hi - lo, tbuf_.data(), path_, "events/t"));
+      h5::ReadRange1D(dt_.get(), H5T_NATIVE_INT64, lo, hi - lo, tbuf_.data(), path_, layout_.t));
   *idx = lo + (std::lower_bound(tbuf_.begin(), tbuf_.end(), t_rel) - tbuf_.begin());
   return Status::Ok();
 }
@@ -430,19 +435,20 @@ Status H5EventReader::ReadRange(uint64_t begin, uint64_t end, int64_t* last_t_re
     tbuf_.resize(k);
     pbuf_.resize(k);
     EVTRACK_RETURN_IF_ERROR(
-        h5::ReadRange1D(dx_.get(), H5T_NATIVE_UINT16, b, k, xbuf_.data(), path_, "events/x"));
+        h5::ReadRange1D(dx_.get(), H5T_NATIVE_UINT16, b, k, xbuf_.data(), path_, layout_.x));
     EVTRACK_RETURN_IF_ERROR(
-        h5::ReadRange1D(dy_.get(), H5T_NATIVE_UINT16, b, k, ybuf_.data(), path_, "events/y"));
+        h5::ReadRange1D(dy_.get(), H5T_NATIVE_UINT16, b, k, ybuf_.data(), path_, layout_.y));
     EVTRACK_RETURN_IF_ERROR(
-        h5::ReadRange1D(dt_.get(), H5T_NATIVE_INT64, b, k, tbuf_.data(), path_, "events/t"));
+        h5::ReadRange1D(dt_.get(), H5T_NATIVE_INT64, b, k, tbuf_.data(), path_, layout_.t));
     EVTRACK_RETURN_IF_ERROR(
-        h5::ReadRange1D(dp_.get(), H5T_NATIVE_UINT8, b, k, pbuf_.data(), path_, "events/p"));
+        h5::ReadRange1D(dp_.get(), H5T_NATIVE_UINT8, b, k, pbuf_.data(), path_, layout_.p));
     for (uint64_t i = 0; i < k; ++i) {
       const int64_t t = tbuf_[i];
-      Status bad = t < prev ? Status::Error(path_ + ": dataset 'events/t' is not time-sorted at element " +
-                                            std::to_string(b + i) + " (" + std::to_string(t) + " us after " +
-                                            std::to_string(prev) + " us)")
-                            : CheckT(b + i, t);
+      Status bad = t < prev
+                       ? Status::Error(path_ + ": dataset '" + layout_.t +
+                                       "' is not time-sorted at element " + std::to_string(b + i) + " (" +
+                                       std::to_string(t) + " us after " + std::to_string(prev) + " us)")
+                       : CheckT(b + i, t);
       if (!bad.ok()) {
         out->Truncate(n0);
         return bad;
@@ -461,7 +467,7 @@ Status H5EventReader::CountPolarities(EventCounts* c) {
     const uint64_t k = std::min(kBlock, n_ - b);
     pbuf_.resize(k);
     EVTRACK_RETURN_IF_ERROR(
-        h5::ReadRange1D(dp_.get(), H5T_NATIVE_UINT8, b, k, pbuf_.data(), path_, "events/p"));
+        h5::ReadRange1D(dp_.get(), H5T_NATIVE_UINT8, b, k, pbuf_.data(), path_, layout_.p));
     for (uint8_t p : pbuf_) c->positive += p ? 1 : 0;
   }
   c->total = n_;

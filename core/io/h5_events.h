@@ -132,10 +132,22 @@ class H5EventWriter {
 // unless t_offset_us >= 0 is given.
 Status WriteH5Events(const std::string& path, const EventStream& events, int64_t t_offset_us = -1);
 
+// Dataset names of an event file: DSEC's by default (also TUM-VIE's, which
+// has no t_offset); M3ED: "prophesee/left/x" ..., index "prophesee/left/
+// ms_map_idx". An empty ms_to_idx / t_offset name: not used (t_offset 0).
+struct H5EventLayout {
+  std::string x = "events/x", y = "events/y", t = "events/t", p = "events/p";
+  std::string ms_to_idx = "ms_to_idx", t_offset = "t_offset";
+};
+
 // Reader for DSEC-layout files, delivering events in slices.
 class H5EventReader : public EventSource {
  public:
-  static Status Open(const std::string& path, std::unique_ptr<H5EventReader>* out);
+  static Status Open(const std::string& path, std::unique_ptr<H5EventReader>* out) {
+    return Open(path, H5EventLayout(), out);
+  }
+  static Status Open(const std::string& path, const H5EventLayout& layout,
+                     std::unique_ptr<H5EventReader>* out);
 
   Status ReadUntil(int64_t t_end_ns, EventStream* out) override;
   bool Done() const override { return cursor_ >= n_; }
@@ -166,6 +178,7 @@ class H5EventReader : public EventSource {
   Status ReadRange(uint64_t begin, uint64_t end, int64_t* last_t_rel, EventStream* out);
 
   std::string path_;
+  H5EventLayout layout_;
   h5::Handle file_, dx_, dy_, dt_, dp_;
   uint64_t n_ = 0;
   uint64_t cursor_ = 0;
