@@ -41,6 +41,12 @@ endif()
 find_library(LZ4_LIBRARY lz4 REQUIRED)
 find_path(LZ4_INCLUDE_DIR lz4frame.h REQUIRED)
 find_package(BZip2 REQUIRED)
+# HDF5's LZF filter (h5py, M3ED) is registered by evtrack on top of liblzf;
+# zstd decompresses AEDAT4 packets.
+find_library(LZF_LIBRARY lzf REQUIRED)
+find_path(LZF_INCLUDE_DIR lzf.h PATH_SUFFIXES liblzf REQUIRED)
+find_library(ZSTD_LIBRARY zstd REQUIRED)
+find_path(ZSTD_INCLUDE_DIR zstd.h REQUIRED)
 
 if(EVTRACK_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -3,6 +3,7 @@
 #include "core/io/builtin.h"
 #include "core/io/dsec.h"
 #include "core/io/ecd.h"
+#include "core/io/event_h5_datasets.h"
 #include "core/io/evtrack_format.h"
 #include "core/io/mvsec.h"
 #include "core/io/prophesee_raw.h"
@@ -17,6 +18,7 @@ void RegisterAllSequenceFormats() {
   RegisterEcdFormat();              // Event Camera Dataset folder (events.txt)
   RegisterRosbagFormat();           // .bag (ROS bag v2.0, by its magic)
   RegisterPropheseeRawFormat();     // Prophesee .raw (% header, EVT 2.0/2.1/3.0)
+  RegisterEventH5DatasetFormats();  // HDF5: M3ED (prophesee/left/x), TUM-VIE (events/x, no t_offset)
   RegisterMvsecFormat();            // HDF5 with davis/left/events
   RegisterDsecFormat();             // HDF5 with events/{x,y,t,p}
 }

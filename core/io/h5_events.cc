@@ -6,6 +6,8 @@
 #include <limits>
 #include <type_traits>
 
+#include "core/io/h5_filters.h"
+
 static_assert(std::is_same<hid_t, int64_t>::value, "HDF5 >= 1.10 (hid_t = int64_t) expected");
 static_assert(std::is_same<herr_t, int>::value, "herr_t = int expected");
 
@@ -271,6 +273,7 @@ Status WriteH5Events(const std::string& path, const EventStream& events, int64_t
 
 Status H5EventReader::Open(const std::string& path, const H5EventLayout& layout,
                            std::unique_ptr<H5EventReader>* out) {
+  EnsureEventFilters();  // LZF (registered by evtrack), the Blosc plugin folder
   std::unique_ptr<H5EventReader> r(new H5EventReader());
   r->layout_ = layout;
   r->path_ = path;
@@ -282,6 +285,8 @@ Status H5EventReader::Open(const std::string& path, const H5EventLayout& layout,
   uint64_t n = 0;
   for (int i = 0; i < 4; ++i) {
     EVTRACK_RETURN_IF_ERROR(h5::OpenDataset(f, path, names[i], handles[i]));
+    // A compression filter HDF5 cannot load: named, with its package.
+    EVTRACK_RETURN_IF_ERROR(CheckDatasetFilters(handles[i]->get(), path, names[i]));
     EVTRACK_RETURN_IF_ERROR(h5::CheckDataset(handles[i]->get(), path, names[i], false, 1, &dims));
     if (i == 0) n = dims[0];
     if (dims[0] != n)

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/io/path_util.h"
 #include "core/io/tum.h"
 
 namespace evtrack {
@@ -25,13 +26,6 @@ std::string Trim(const std::string& s) {
   while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
   while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
   return s.substr(a, b - a);
-}
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-std::string BaseName(const std::string& p) {
-  const size_t s = p.rfind('/');
-  return s == std::string::npos ? p : p.substr(s + 1);
 }
 bool ParseInt(const std::string& s, int* v) {
   if (s.empty() || s.size() > 9) return false;
@@ -265,7 +259,7 @@ bool IsPropheseeRawFile(const std::string& path) {
   const size_t n = std::fread(buf, 1, sizeof(buf), f);
   std::fclose(f);
   if (n < 2 || buf[0] != '%') return false;
-  if (EndsWith(Lower(path), ".raw")) return true;
+  if (path::EndsWith(Lower(path), ".raw")) return true;
   // Header lines naming an encoding.
   const std::string head(buf, n);
   size_t at = 0;
@@ -441,7 +435,7 @@ Status OpenPropheseeRawSequence(const std::string& path, const DatasetConfig& co
                                 std::unique_ptr<Sequence>* out) {
   std::unique_ptr<RawSequence> seq(new RawSequence());
   seq->path_ = path;
-  seq->name_ = BaseName(path);
+  seq->name_ = path::Base(path);
   EVTRACK_RETURN_IF_ERROR(
       ReadPropheseeRawHeader(path, config.sensor_width, config.sensor_height, &seq->header_));
   EVTRACK_RETURN_IF_ERROR(ScanPropheseeRaw(path, seq->header_, &seq->summary_));
