@@ -1,5 +1,6 @@
 // The list of sequence formats, in detection order. Each format module adds
 // one Register...() call here (declared in its own header).
+#include "core/io/aedat4.h"
 #include "core/io/builtin.h"
 #include "core/io/dsec.h"
 #include "core/io/ecd.h"
@@ -17,6 +18,7 @@ void RegisterAllSequenceFormats() {
   RegisterSequenceFolderFormat();   // the project's folder format
   RegisterEcdFormat();              // Event Camera Dataset folder (events.txt)
   RegisterRosbagFormat();           // .bag (ROS bag v2.0, by its magic)
+  RegisterAedat4Format();           // DV .aedat4 (by its magic)
   RegisterPropheseeRawFormat();     // Prophesee .raw (% header, EVT 2.0/2.1/3.0)
   RegisterEventH5DatasetFormats();  // HDF5: M3ED (prophesee/left/x), TUM-VIE (events/x, no t_offset)
   RegisterMvsecFormat();            // HDF5 with davis/left/events
