@@ -1,8 +1,8 @@
 # The one program. Each subcommand lives in its own cmd_<name>.cc and registers itself.
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(evtrack ${app_srcs})
-target_link_libraries(evtrack PRIVATE evtrack::solvers evtrack::costs evtrack::representations
-                      evtrack::core evtrack::gflags glog::glog ${OpenCV_LIBS} Threads::Threads)
+target_link_libraries(evtrack PRIVATE evtrack::study evtrack::solvers evtrack::costs
+                      evtrack::representations evtrack::io evtrack::sim evtrack::core evtrack::gflags glog::glog ${OpenCV_LIBS} Threads::Threads)
 target_include_directories(evtrack PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(evtrack PRIVATE ${EVTRACK_WARNINGS})
 target_compile_definitions(evtrack PRIVATE EVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

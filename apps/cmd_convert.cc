@@ -49,29 +49,12 @@ int ConvertToBag(const Sequence& seq, const std::string& input, int64_t t0, int6
   return 0;
 }
 
-// True if `dir` is missing, an empty folder, or a sequence folder (rewritten).
-bool SafeToWrite(const std::string& dir) {
-  struct stat st;
-  if (stat(dir.c_str(), &st) != 0) return true;
-  if (!S_ISDIR(st.st_mode)) return false;
-  if (IsSequenceFolder(dir)) return true;
-  DIR* d = opendir(dir.c_str());
-  if (!d) return false;
-  bool empty = true;
-  while (dirent* e = readdir(d)) {
-    const std::string n = e->d_name;
-    if (n != "." && n != "..") empty = false;
-  }
-  closedir(d);
-  return empty;
-}
-
 int RunConvert(const std::vector<std::string>& args) {
   if (args.size() != 1)
     return Fail("convert", "expected exactly one input PATH (see evtrack convert --help)");
   if (FLAGS_out.empty()) return Fail("convert", "--out DIR is required");
   const bool to_bag = IsBagPath(FLAGS_out);
-  if (!to_bag && !SafeToWrite(FLAGS_out))
+  if (!to_bag && !SafeToWriteSequenceFolder(FLAGS_out))
     return Fail("convert",
                 FLAGS_out + ": exists and is neither empty nor a sequence folder; refusing to write into it");
   if (FLAGS_start != -1 && FLAGS_start < 0) return Fail("convert", "--start must be >= 0 seconds");

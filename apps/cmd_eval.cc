@@ -11,6 +11,7 @@
 #include "core/io/rpg_results.h"
 #include "core/io/tum.h"
 #include "core/time.h"
+#include "solvers/frame_record.h"
 
 DEFINE_string(gt, "", "ground-truth trajectory (TUM: t tx ty tz qx qy qz qw)");
 DEFINE_string(est, "", "estimated trajectory (TUM)");
@@ -32,6 +33,9 @@ DEFINE_string(end_time, "",
 DEFINE_string(export_rpg, "",
               "also write DIR/stamped_traj_estimate.txt, stamped_groundtruth.txt, eval_cfg.yaml (and "
               "start_end_time.yaml) for rpg_trajectory_evaluation");
+DEFINE_string(frames, "",
+              "frames.csv of the run (evtrack track): adds ate_all_rmse_m, the ATE over every recorded "
+              "frame's reported pose (the held pose when lost), beside ate_rmse_m (tracked frames only)");
 
 namespace evtrack {
 namespace app {
@@ -106,6 +110,18 @@ int RunEval(const std::vector<std::string>& args) {
   RpgRelativeErrorResult rel;
   const Status rel_status = ComputeRpgRelativeErrors(gt, est, rpg, &rel);
 
+  // All recorded frames (frames.csv), same options: shows drift after a loss.
+  bool has_all = false;
+  TrajectoryErrors e_all;
+  if (!FLAGS_frames.empty()) {
+    std::vector<FrameRecord> frames;
+    s = ReadFramesCsv(FLAGS_frames, &frames);
+    if (!s.ok()) return Fail("eval", s.message());
+    s = EvaluateTrajectory(gt, ReportedTrajectory(frames), o, &e_all);
+    if (!s.ok()) return Fail("eval", FLAGS_frames + " vs " + FLAGS_gt + ": " + s.message());
+    has_all = true;
+  }
+
   const bool has_rpe = e.rpe_pairs > 0;
   if (FLAGS_json) {
     nlohmann::json j;
@@ -123,6 +139,11 @@ int RunEval(const std::vector<std::string>& args) {
     j["ate_max_m"] = e.ate_max_m;
     j["rot_rmse_deg"] = e.rot_rmse_deg;
     j["scale"] = e.alignment.scale;
+    if (has_all) {
+      j["frames"] = FLAGS_frames;
+      j["ate_all_rmse_m"] = e_all.ate_rmse_m;
+      j["ate_all_matched_poses"] = e_all.matched_poses;
+    }
     if (o.rpe_delta_m > 0) {
       j["rpe_delta_m"] = o.rpe_delta_m;
     } else {
@@ -161,6 +182,9 @@ int RunEval(const std::vector<std::string>& args) {
   std::printf("  ATE [m]:       rmse %.4f  mean %.4f  median %.4f  max %.4f\n", e.ate_rmse_m, e.ate_mean_m,
               e.ate_median_m, e.ate_max_m);
   std::printf("  rotation:      rmse %.3f deg\n", e.rot_rmse_deg);
+  if (has_all)
+    std::printf("  ATE all frames [m]: rmse %.4f over %zu recorded frames (%s, the held pose when lost)\n",
+                e_all.ate_rmse_m, e_all.matched_poses, FLAGS_frames.c_str());
   const std::string delta =
       o.rpe_delta_m > 0 ? std::to_string(o.rpe_delta_m) + " m" : std::to_string(o.rpe_delta_s) + " s";
   if (has_rpe) {
@@ -191,16 +215,17 @@ EVTRACK_REGISTER_COMMAND(
      "ATE / RPE of an estimated trajectory against ground truth",
      "evtrack eval --gt GT.txt --est EST.txt [--align se3|sim3|posyaw|none] "
      "[--max-dt 0.02]\n    [--assoc unique|nearest] [--rpe-delta S | --rpe-delta-m D] "
-     "[--rpe-distances auto|D1,D2,...]\n    [--start-time S] [--end-time S] [--export-rpg DIR] [--json]\n\n"
+     "[--rpe-distances auto|D1,D2,...]\n    [--start-time S] [--end-time S] [--export-rpg DIR]\n    [--frames frames.csv] [--json]\n\n"
      "Associates stamps (rpg_trajectory_evaluation's or evo's rule), aligns all matched\n"
      "poses (Umeyama), prints ATE (translation RMSE/mean/median/max, rotation RMSE) and\n"
      "RPE. Refuses fewer than 3 matched poses and unsorted stamps.\n"
      "Also rpg_trajectory_evaluation's relative error at sub-trajectory lengths, computed as\n"
      "that tool does (unique association, sim3 scale applied, no per-segment alignment);\n"
      "--start-time/--end-time: absolute stamps [s], inclusive, on the ground truth (rpg's\n"
-     "start_end_time.yaml). --export-rpg DIR writes the folder rpg's scripts read.",
+     "start_end_time.yaml). --export-rpg DIR writes the folder rpg's scripts read.\n"
+     "With --frames, also the ATE over every recorded frame of the run (ate_all_rmse_m).",
      {"gt", "est", "align", "max_dt", "assoc", "rpe_delta", "rpe_delta_m", "rpe_distances", "start_time",
-      "end_time", "export_rpg"},
+      "end_time", "export_rpg", "frames"},
      &RunEval});
 
 }  // namespace app

@@ -19,23 +19,6 @@ bool FlagIsDefault(const char* name) {
   return !gflags::GetCommandLineFlagInfo(name, &info) || info.is_default;
 }
 
-// True if `dir` is missing, empty, or an existing sequence folder (rewritten).
-bool SafeToWrite(const std::string& dir) {
-  struct stat st;
-  if (stat(dir.c_str(), &st) != 0) return true;
-  if (!S_ISDIR(st.st_mode)) return false;
-  if (IsSequenceFolder(dir)) return true;
-  DIR* d = opendir(dir.c_str());
-  if (!d) return false;
-  bool empty = true;
-  while (dirent* e = readdir(d)) {
-    const std::string n = e->d_name;
-    if (n != "." && n != "..") empty = false;
-  }
-  closedir(d);
-  return empty;
-}
-
 nlohmann::json CountsJson(const EventCounts& c) {
   return {{"total", c.total}, {"positive", c.positive}, {"negative", c.negative}};
 }
@@ -58,7 +41,7 @@ int RunSimulate(const std::vector<std::string>& args) {
   s = BuiltinSimulatorOptions(FLAGS_sequence, FLAGS_duration, FLAGS_seed, &o);
   if (!s.ok()) return Fail("simulate", s.message());
   spec.hover = sim::HoverTimingForDuration(o.duration_s);
-  if (!SafeToWrite(FLAGS_out))
+  if (!SafeToWriteSequenceFolder(FLAGS_out))
     return Fail("simulate",
                 FLAGS_out + ": exists and is neither empty nor a sequence folder; refusing to write into it");
   s = MakeDirs(FLAGS_out);

@@ -65,7 +65,7 @@ std::string ConfigPath(const std::string& out_dir) {
 
 int Report(const SweepConfig& config, const std::string& out_dir, const SweepRunOptions& opts,
            const SweepSummary* summary) {
-  std::vector<RunResult> results;
+  std::vector<StudyRun> results;
   size_t missing = 0;
   Status s = summary ? CollectResults(summary->jobs, out_dir, &results, &missing)
                      : CollectResults(config, out_dir, &results, &missing);
@@ -200,7 +200,7 @@ int RunSweepCommand(const std::vector<std::string>& args) {
     return 0;
   }
   if (FLAGS_job >= 0) {
-    RunResult r;
+    StudyRun r;
     const Status s = RunSingleJob(config, opts, static_cast<size_t>(FLAGS_job), &r);
     if (!s.ok()) return Fail("sweep", s.message());
     if (FLAGS_json) {

@@ -14,17 +14,24 @@
 #include "apps/command.h"
 #include "apps/common_flags.h"
 #include "core/eval/trajectory_error.h"
+#include "core/files.h"
 #include "core/io/sequence.h"
 #include "core/io/tum.h"
 #include "core/time.h"
 #include "solvers/pipeline.h"
+#include "solvers/run_summary.h"
 #include "solvers/snapshot.h"
 #include "solvers/tracker_config.h"
 #include "solvers/version.h"
 
-DEFINE_string(map, "gt",
-              "map source: gt (semi-dense map from ground-truth depth; the only one until a stereo "
-              "mapper exists)");
+DEFINE_string(map, "",
+              "map source (overrides pipeline.map): gt (semi-dense map from ground-truth depth at "
+              "ground-truth poses: tracking only) or a registered mapper such as stereo; default: the "
+              "config's pipeline.map (auto: gt if the input has ground-truth depth, else stereo)");
+DEFINE_string(reinit, "",
+              "after a lost frame (overrides pipeline.reinit): gt = restart from the ground-truth pose at "
+              "the next map refresh (only with --map gt); map = hold the last pose and track on against "
+              "the next map (never reads ground truth); default auto: gt with --map gt, else map");
 DEFINE_string(snapshot_at, "",
               "comma-separated times (s from the sequence begin) at which to write the map "
               "reprojected on the negative TS and EM (PNG) and the map (PLY)");
@@ -74,37 +81,6 @@ nlohmann::json YamlToJson(const YAML::Node& n) {
   return s;
 }
 
-Status MakeDir(const std::string& dir) {
-  std::string acc;
-  std::stringstream ss(dir);
-  std::string part;
-  if (!dir.empty() && dir[0] == '/') acc = "/";
-  while (std::getline(ss, part, '/')) {
-    if (part.empty()) continue;
-    acc += part + "/";
-    if (mkdir(acc.c_str(), 0755) != 0 && errno != EEXIST)
-      return Status::Error(acc + ": cannot create folder: " + std::strerror(errno));
-  }
-  struct stat st;
-  if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) return Status::Error(dir + ": not a folder");
-  return Status::Ok();
-}
-
-Status WriteText(const std::string& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) return Status::Error(path + ": cannot open for writing");
-  f << text;
-  f.close();
-  if (!f) return Status::Error(path + ": write failed");
-  return Status::Ok();
-}
-
-Status Rename(const std::string& from, const std::string& to) {
-  if (std::rename(from.c_str(), to.c_str()) != 0)
-    return Status::Error(to + ": cannot rename from " + from + ": " + std::strerror(errno));
-  return Status::Ok();
-}
-
 int RunTrack(const std::vector<std::string>& args) {
   if (!args.empty()) return Fail("track", "unexpected argument '" + args[0] + "' (see evtrack track --help)");
   if (FLAGS_config.empty()) return Fail("track", "--config configs/trackers/X.yaml is required");
@@ -127,7 +103,7 @@ int RunTrack(const std::vector<std::string>& args) {
   config.ValidateRepresentations(seq->rig());
 
   const std::string dir = FLAGS_out;
-  s = MakeDir(dir);
+  s = MakeDirs(dir);
   if (!s.ok()) return Fail("track", s.message());
   const std::string tmp = ".tmp" + std::to_string(getpid());
   std::vector<std::pair<std::string, std::string>> to_rename;  // tmp -> final, in order
@@ -137,6 +113,7 @@ int RunTrack(const std::vector<std::string>& args) {
   ro.start_s = FLAGS_start;
   ro.end_s = FLAGS_end;
   ro.map_source = FLAGS_map;
+  ro.reinit = FLAGS_reinit;
   ro.snapshot_at_s = snapshots;
   ro.on_snapshot = [&](const SnapshotData& sd) -> Status {
     char name[64];
@@ -150,9 +127,10 @@ int RunTrack(const std::vector<std::string>& args) {
     }
     return Status::Ok();
   };
-  RunResult res;
-  s = RunOfflinePipeline(*seq, config, ro, &res);
+  PipelineResult run;
+  s = RunOfflinePipeline(*seq, config, ro, &run);
   if (!s.ok()) return Fail("track", s.message());
+  const OdometryResult& res = run.odometry;
 
   // Accuracy against ground truth when there is one (SE3-aligned ATE).
   nlohmann::json ate = nullptr;
@@ -172,12 +150,12 @@ int RunTrack(const std::vector<std::string>& args) {
     std::ostringstream csv;
     WriteFrameCsvHeader(csv);
     for (const FrameRecord& r : res.frames) WriteFrameCsvRow(r, csv);
-    s = WriteText(dir + "/frames.csv" + tmp, csv.str());
+    s = WriteFileAtomic(dir + "/frames.csv" + tmp, csv.str());
     if (!s.ok()) return Fail("track", s.message());
     to_rename.push_back({dir + "/frames.csv" + tmp, dir + "/frames.csv"});
   }
-  const YAML::Node effective = config.ToYaml();
-  s = WriteText(dir + "/config.yaml" + tmp, ToYamlString(effective) + "\n");
+  const YAML::Node& effective = run.effective_config;
+  s = WriteFileAtomic(dir + "/config.yaml" + tmp, ToYamlString(effective) + "\n");
   if (!s.ok()) return Fail("track", s.message());
   to_rename.push_back({dir + "/config.yaml" + tmp, dir + "/config.yaml"});
 
@@ -195,33 +173,38 @@ int RunTrack(const std::vector<std::string>& args) {
                    {"t_begin_s", NsToSec(seq->t_begin_ns())},
                    {"t_end_s", NsToSec(seq->t_end_ns())}};
   j["seed"] = ro.seed;
-  j["map"] = FLAGS_map;
   j["start_s"] = FLAGS_start;
   j["end_s"] = FLAGS_end;
   j["versions"] = VersionSummary();
-  j["frames"] = frames;
-  j["tracked_frames"] = res.trajectory.size();
-  j["lost_frames"] = res.lost_frames;
-  j["em_frames"] = res.em_frames;
-  j["map_refreshes"] = res.map_refreshes;
-  j["map_refreshes_kept"] = res.map_refreshes_kept;
-  j["events_left"] = res.events_left;
-  j["tracker_ms_mean"] = res.tracker_ms_mean;
-  j["iterations_mean"] = res.iterations_mean;
-  j["ts_build_ms_mean"] = res.ts_build_ms_mean;
-  j["em_build_ms_mean"] = res.em_build_ms_mean;
-  j["degeneracy_ms_mean"] = res.degeneracy_ms_mean;
-  j["frame_ms_mean"] = res.frame_ms_mean;
-  j["processed_s"] = res.processed_s;
-  j["wall_s"] = res.wall_s;
-  j["realtime_factor"] = res.realtime_factor;
+  RunSummary summary;
+  summary.map_source = run.map_source;
+  summary.reinit = run.reinit;
+  summary.frames = frames;
+  summary.tracked_frames = static_cast<int64_t>(res.trajectory.size());
+  summary.lost_frames = res.lost_frames;
+  summary.em_frames = res.em_frames;
+  summary.map_updates = res.map_updates;
+  summary.map_updates_kept = res.map_updates_kept;
+  summary.events_left = static_cast<int64_t>(res.events_left);
+  summary.events_right = static_cast<int64_t>(res.events_right);
+  summary.tracker_ms_mean = res.tracker_ms_mean;
+  summary.iterations_mean = res.iterations_mean;
+  summary.ts_build_ms_mean = res.ts_build_ms_mean;
+  summary.em_build_ms_mean = res.em_build_ms_mean;
+  summary.degeneracy_ms_mean = res.degeneracy_ms_mean;
+  summary.map_ms_mean = res.map_ms_mean;
+  summary.frame_ms_mean = res.frame_ms_mean;
+  summary.processed_s = run.processed_s;
+  summary.wall_s = run.wall_s;
+  summary.realtime_factor = run.realtime_factor;
+  summary.ToJson(&j);
   j["ate"] = ate;
   j["snapshots"] = snapshots;
-  s = WriteText(dir + "/run.json" + tmp, j.dump(2) + "\n");
+  s = WriteFileAtomic(dir + "/run.json" + tmp, j.dump(2) + "\n");
   if (!s.ok()) return Fail("track", s.message());
   to_rename.push_back({dir + "/run.json" + tmp, dir + "/run.json"});
   for (const auto& fr : to_rename) {
-    s = Rename(fr.first, fr.second);
+    s = RenameFile(fr.first, fr.second);
     if (!s.ok()) return Fail("track", s.message());
   }
 
@@ -232,7 +215,7 @@ int RunTrack(const std::vector<std::string>& args) {
         "track %s on %s: %d frames, %d lost, %.2f ms/frame (tracker %.2f ms, %.1f iterations), "
         "real-time factor %.2f",
         config.name.c_str(), seq->name().c_str(), frames, res.lost_frames, res.frame_ms_mean,
-        res.tracker_ms_mean, res.iterations_mean, res.realtime_factor);
+        res.tracker_ms_mean, res.iterations_mean, run.realtime_factor);
     if (!ate.is_null()) std::printf(", ATE %.4f m", ate["rmse_m"].get<double>());
     std::printf(" -> %s\n", dir.c_str());
   }
@@ -242,18 +225,20 @@ int RunTrack(const std::vector<std::string>& args) {
 }  // namespace
 
 EVTRACK_REGISTER_COMMAND(
-    kTrack, {"track",
-             "runs one tracker variant on one sequence; writes trajectory, frames.csv, run.json",
-             "evtrack track --config configs/trackers/X.yaml [--sequence NAME|PATH] [--map gt]\n"
-             "              [--seed N] [--start S] [--end S] [--snapshot-at S,...] --out DIR\n\n"
-             "With no --sequence: the built-in simu_office_planar. --seed seeds the tracker's point\n"
-             "sampling; --sequence-seed and --duration select a built-in sequence's variant.\n"
-             "Writes DIR/trajectory.txt (TUM, T_world_leftcam), DIR/frames.csv (one row per frame),\n"
-             "DIR/config.yaml (effective configuration), DIR/snapshot_S_{ts,em}.png and _map.ply,\n"
-             "and DIR/run.json last (each file is written under a temporary name and renamed).",
-             {"config", "sequence", "dataset", "duration", "sequence_seed", "map", "seed", "start", "end",
-              "snapshot_at", "out"},
-             &RunTrack});
+    kTrack,
+    {"track",
+     "runs one tracker variant on one sequence; writes trajectory, frames.csv, run.json",
+     "evtrack track --config configs/trackers/X.yaml [--sequence NAME|PATH] [--map gt|stereo]\n"
+     "              [--reinit gt|map] [--seed N] [--start S] [--end S] [--snapshot-at S,...] --out DIR\n\n"
+     "With no --sequence: the built-in simu_office_planar. --seed seeds the tracker's point\n"
+     "sampling; --sequence-seed and --duration select a built-in sequence's variant.\n"
+     "Writes DIR/trajectory.txt (TUM, T_world_leftcam, tracked frames), DIR/frames.csv (one row\n"
+     "per recorded frame, with its reported pose: the held pose if lost),\n"
+     "DIR/config.yaml (effective configuration), DIR/snapshot_S_{ts,em}.png and _map.ply,\n"
+     "and DIR/run.json last (each file is written under a temporary name and renamed).",
+     {"config", "sequence", "dataset", "duration", "sequence_seed", "map", "reinit", "seed", "start", "end",
+      "snapshot_at", "out"},
+     &RunTrack});
 
 }  // namespace app
 }  // namespace evtrack

@@ -1,5 +1,10 @@
-evtrack_module(NAME core DIRS io sim eval
+# core: the base library (events, time, geometry, cameras, trajectories, maps,
+# config, evaluation, shared utilities). The readers/writers (core/io) and the
+# simulator (core/sim) are targets of their own, so that linking the costs or
+# the tracker pulls in no HDF5, bag, lz4 or bz2 code.
+evtrack_module(NAME core DIRS eval
   DEPS Eigen3::Eigen glog::glog yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE_DEPS ${OpenCV_LIBS} ${HDF5_C_LIBRARIES} ${LZ4_LIBRARY} BZip2::BZip2 ${LZF_LIBRARY} ${ZSTD_LIBRARY})
-target_include_directories(evtrack_core PRIVATE ${OpenCV_INCLUDE_DIRS} ${HDF5_C_INCLUDE_DIRS} ${LZ4_INCLUDE_DIR} ${LZF_INCLUDE_DIR}
-                           ${ZSTD_INCLUDE_DIR})
+  PRIVATE_DEPS ${OpenCV_LIBS})
+target_include_directories(evtrack_core PRIVATE ${OpenCV_INCLUDE_DIRS})
+add_subdirectory(sim)
+add_subdirectory(io)

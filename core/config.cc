@@ -34,7 +34,7 @@ bool YamlReader::Has(const std::string& key) const {
 }
 
 void YamlReader::Fail(const std::string& key, const std::string& why) const {
-  throw Error(file_ + ": key '" + FullKey(key) + "' " + why);
+  throw Error(file_ + ": " + KeyError(FullKey(key), why));
 }
 
 namespace {

@@ -7,11 +7,17 @@
 // 'tracker.max_iterations': expected an integer, got 'ten'"). Apps catch it
 // and exit non-zero.
 //
-// Pattern for an Options struct:
+// Every message has one form: "<file>: key '<block>.<name>': <why>".
+//
+// Pattern for an Options struct: its fields are listed ONCE, in a Fields
+// visitor, which Read, ToYaml and anything else that walks the options
+// (effective configs, sweep keys) use:
 //   struct FooOptions {
 //     double decay_s = 0.03;
-//     void Read(YamlReader& r) { r.Get("decay_s", &decay_s); r.Finish(); }
-//     bool Check(std::string* why) const;
+//     template <class Self, class V> static void Fields(Self& s, V&& v) { v("decay_s", s.decay_s); }
+//     void Read(YamlReader& r) { ReadFields(r, this); }      // every key, then Finish()
+//     YAML::Node ToYaml() const { return FieldsToYaml(*this); }
+//     bool Check(std::string* why) const;  // *why = KeyError("foo.decay_s", "must be > 0")
 //   };
 #include <yaml-cpp/yaml.h>
 
@@ -60,6 +66,27 @@ class YamlReader {
   std::string prefix_;
   std::set<std::string> used_;
 };
+
+// "key '<full_key>': <why>" (the file is prepended where the error is thrown).
+inline std::string KeyError(const std::string& full_key, const std::string& why) {
+  return "key '" + full_key + "': " + why;
+}
+
+// Reads every field an Options struct lists in its Fields visitor, then
+// Finish() (an unknown key throws).
+template <typename Options>
+void ReadFields(YamlReader& r, Options* o) {
+  Options::Fields(*o, [&r](const char* key, auto& field) { r.Get(key, &field); });
+  r.Finish();
+}
+
+// The fields of an Options struct as a YAML map (effective configuration).
+template <typename Options>
+YAML::Node FieldsToYaml(const Options& o) {
+  YAML::Node n(YAML::NodeType::Map);
+  Options::Fields(o, [&n](const char* key, const auto& field) { n[key] = field; });
+  return n;
+}
 
 // Converts an Options struct's Check() into a thrown Error naming the file.
 template <typename Options>

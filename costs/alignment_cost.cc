@@ -10,83 +10,31 @@
 #include "costs/alignment_cost_internal.h"
 
 namespace evtrack {
-namespace internal {
-
-// Catmull-Rom spline of Ceres' CubicHermiteSpline (same operations).
-struct Spline {
-  double a, b, c, d;
-  Spline(double p0, double p1, double p2, double p3)
-      : a(0.5 * (-p0 + 3.0 * p1 - 3.0 * p2 + p3)),
-        b(0.5 * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3)),
-        c(0.5 * (-p0 + p2)),
-        d(p1) {}
-  double f(double x) const { return d + x * (c + x * (b + x * a)); }
-  double df(double x) const { return c + x * (2.0 * b + 3.0 * a * x); }
-};
-
-// TrackingImage::Sample (Ceres' BiCubicInterpolator on the same grid),
-// inlined for the 4x4 neighbourhoods that need no border clamping; equal to
-// it up to rounding (tested in alignment_cost_test.cc). Derivatives may be null.
-void SampleImage(const TrackingImage& image, double x, double y, double* v, double* dv_dx, double* dv_dy) {
-  const int col = static_cast<int>(std::floor(x));
-  const int row = static_cast<int>(std::floor(y));
-  const int w = image.width();
-  if (col < 1 || row < 1 || col + 2 > w - 1 || row + 2 > image.height() - 1) {
-    image.Sample(x, y, v, dv_dx, dv_dy);
-    return;
-  }
-  const float* p = image.values().data() + static_cast<size_t>(row - 1) * w + (col - 1);
-  const double tx = x - col, ty = y - row;
-  double f[4], dfx[4];
-  for (int k = 0; k < 4; ++k, p += w) {
-    const Spline s(p[0], p[1], p[2], p[3]);
-    f[k] = s.f(tx);
-    if (dv_dx != nullptr) dfx[k] = s.df(tx);
-  }
-  const Spline sv(f[0], f[1], f[2], f[3]);
-  *v = sv.f(ty);
-  if (dv_dy != nullptr) *dv_dy = sv.df(ty);
-  if (dv_dx != nullptr) *dv_dx = Spline(dfx[0], dfx[1], dfx[2], dfx[3]).f(ty);
-}
-
-}  // namespace internal
 
 namespace {
-
-using internal::SampleImage;
 
 // Residual of the camera-frame point p and, if dr_dp != null, dr/dp (zero when
 // invalid). Returns false for a point behind the camera / outside the mask.
 inline bool PointResidual(const TrackingImage& image, const PinholeCamera& cam, const Eigen::Vector3d& p,
                           double* r, Eigen::Vector3d* dr_dp) {
-  if (!(p.z() >= kMinDepth)) {
-    *r = kBlankResidual;
-    if (dr_dp) dr_dp->setZero();
-    return false;
-  }
-  const double iz = 1.0 / p.z();
-  const double u = cam.fx * p.x() * iz + cam.cx;
-  const double v = cam.fy * p.y() * iz + cam.cy;
-  if (!image.IsValid(u, v)) {
+  double u, v;
+  if (!ProjectRectified(cam, p, &u, &v) || !image.IsValid(u, v)) {
     *r = kBlankResidual;
     if (dr_dp) dr_dp->setZero();
     return false;
   }
   double val, gu = 0.0, gv = 0.0;
   if (dr_dp != nullptr) {
-    SampleImage(image, u, v, &val, &gu, &gv);
+    image.Sample(u, v, &val, &gu, &gv);
   } else {
-    SampleImage(image, u, v, &val, nullptr, nullptr);
+    image.Sample(u, v, &val, nullptr, nullptr);
   }
   if (val > kBlankResidual) {  // Catmull-Rom overshoot next to a step
     val = kBlankResidual;
     gu = gv = 0.0;
   }
   *r = val;
-  if (dr_dp) {
-    const double a = gu * cam.fx * iz, b = gv * cam.fy * iz;
-    *dr_dp = Eigen::Vector3d(a, b, -(a * p.x() + b * p.y()) * iz);
-  }
+  if (dr_dp) *dr_dp = PullBackImageGradient(cam, p, gu, gv);
   return true;
 }
 

@@ -5,7 +5,8 @@
 //   p_cur = T_cur_ref(x) * p_ref_i            (metres, current rectified left camera)
 //   (u, v) = pi(p_cur) = (fx X/Z + cx, fy Y/Z + cy)   (x = column, y = row)
 //   r_i = min(Ibar(u, v), 255)                (bicubic, TrackingImage::Sample)
-// A point behind the camera (Z < kMinDepth) or projecting outside the image or
+// pi and the depth test are core/projection.h's. A point behind the camera
+// (Z < kMinDepth) or projecting outside the image or
 // its valid mask gives r_i = kBlankResidual = 255 (the value of a blank area)
 // and a zero Jacobian. In-image values are clamped to <= 255 (Catmull-Rom can
 // overshoot next to steps), so leaving the image never lowers the cost. The
@@ -41,13 +42,13 @@
 
 #include "core/camera.h"
 #include "core/geometry.h"
+#include "core/projection.h"
 #include "costs/pose_parameterization.h"
 #include "representations/tracking_image.h"
 
 namespace evtrack {
 
 inline constexpr double kBlankResidual = 255.0;
-inline constexpr double kMinDepth = 1e-3;  // metres
 
 struct AlignmentCostOptions {
   // 1 = one residual block per point (Ceres applies the loss); > 1: blocks of

@@ -22,11 +22,6 @@ ceres::CostFunction* CreateAnalyticAlignmentCost(const TrackingImage& image, con
                                                  const Eigen::Vector3d* points, int n,
                                                  const PoseParameterization& param);
 
-// TrackingImage::Sample with the interior 4x4 neighbourhoods inlined (the
-// hot path of the residuals); equal to it up to rounding. Derivatives may be
-// null.
-void SampleImage(const TrackingImage& image, double x, double y, double* v, double* dv_dx, double* dv_dy);
-
 // Ceres' Corrector (internal/ceres/corrector.cc) for one scalar residual r
 // with Jacobian row J (length `cols`, may be null): r <- scaling r,
 // J <- sqrt(rho') (1 - alpha) J. Returns rho(r^2).

@@ -115,6 +115,13 @@ std::vector<float> EventMap::BuildPositive(int64_t t_ns) {
   return out;
 }
 
+std::shared_ptr<const TrackingImage> EventMap::BuildPositiveImage(int64_t t_ns) {
+  std::vector<float> values(positive_.size());
+  const int64_t stamp = Positive(t_ns, values.data());
+  return std::make_shared<const TrackingImage>(rect_.width(), rect_.height(), std::move(values),
+                                               rect_.valid_mask(), stamp, ImageKind::kPositive);
+}
+
 std::shared_ptr<const TrackingImage> EventMap::Build(int64_t t_ns) {
   const int64_t stamp = Positive(t_ns, positive_.data());
   since_build_ = 0;

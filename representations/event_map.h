@@ -7,10 +7,11 @@
 // image and accepted by polarity), 12 bytes each; it never grows with the
 // stream. Build is O(N + W*H).
 //
-// When to build (option `trigger`, advisory: the caller decides):
+// When to build (option `trigger`, trigger_every_n_events()):
 //   rate     (default) at the same fixed rate as the TS (100 Hz);
-//   every_n  whenever N new events arrived, as the reference's EM-only
-//            tracker; NewWindowReady() tells when.
+//   every_n  whenever N new left events arrived, as the reference's EM-only
+//            tracker: the odometry (solvers/vo/odometry.h) then ticks each
+//            time N new raw left events have been read.
 // Stamp of the pose it gives (option `stamp`): the frame time t (default),
 // or window_middle = (t of the oldest + t of the newest event used) / 2, as
 // the reference. TrackingImage::t_ns() carries that stamp.
@@ -48,6 +49,10 @@ class EventMap : public Representation {
   void AddEvents(const EventView& events) override;
   std::shared_ptr<const TrackingImage> Build(int64_t t_ns) override;
   std::vector<float> BuildPositive(int64_t t_ns) override;
+  std::shared_ptr<const TrackingImage> BuildPositiveImage(int64_t t_ns) override;
+  uint64_t trigger_every_n_events() const override {
+    return options_.trigger == "every_n" ? static_cast<uint64_t>(options_.num_events) : 0;
+  }
   uint64_t events_added() const override { return events_added_; }
   int width() const override { return rect_.width(); }
   int height() const override { return rect_.height(); }

@@ -52,6 +52,17 @@ class Representation {
   // The positive image I (0..255, row-major, rectified size; before any
   // median/blur/negative) at t_ns, for export and tests.
   virtual std::vector<float> BuildPositive(int64_t t_ns) = 0;
+  // The positive image I at t_ns as a sampled image (kind kPositive, the
+  // rectification mask, the one bicubic sampler): what the stereo mapper
+  // matches. Default: BuildPositive with every pixel valid.
+  virtual std::shared_ptr<const TrackingImage> BuildPositiveImage(int64_t t_ns) {
+    return std::make_shared<const TrackingImage>(width(), height(), BuildPositive(t_ns),
+                                                 std::vector<uint8_t>(), t_ns, ImageKind::kPositive);
+  }
+  // When to build: > 0 = each time this many new events arrived (the EM's
+  // `trigger: every_n`; the odometry then ticks on events, not on the rate
+  // grid); 0 = at the fixed tracking rate.
+  virtual uint64_t trigger_every_n_events() const { return 0; }
   // Events passed to AddEvents so far (all of them, used or not).
   virtual uint64_t events_added() const = 0;
   // Rectified image size (the size of every image Build returns).

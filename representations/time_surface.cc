@@ -151,6 +151,11 @@ std::vector<float> TimeSurface::BuildPositive(int64_t t_ns) {
   return out;
 }
 
+std::shared_ptr<const TrackingImage> TimeSurface::BuildPositiveImage(int64_t t_ns) {
+  return std::make_shared<const TrackingImage>(rect_.width(), rect_.height(), BuildPositive(t_ns),
+                                               rect_.valid_mask(), t_ns, ImageKind::kPositive);
+}
+
 std::shared_ptr<const TrackingImage> TimeSurface::Build(int64_t t_ns) {
   Positive(t_ns, positive_.data());
   if (options_.median_filter > 0)

@@ -49,6 +49,7 @@ class TimeSurface : public Representation {
   void AddEvents(const EventView& events) override;
   std::shared_ptr<const TrackingImage> Build(int64_t t_ns) override;
   std::vector<float> BuildPositive(int64_t t_ns) override;
+  std::shared_ptr<const TrackingImage> BuildPositiveImage(int64_t t_ns) override;
   uint64_t events_added() const override { return events_added_; }
   int width() const override { return rect_.width(); }
   int height() const override { return rect_.height(); }

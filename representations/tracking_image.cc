@@ -5,8 +5,13 @@
 namespace evtrack {
 
 TrackingImage::TrackingImage(int width, int height, std::vector<float> values, std::vector<uint8_t> valid,
-                             int64_t t_ns)
-    : width_(width), height_(height), t_ns_(t_ns), values_(std::move(values)), valid_(std::move(valid)) {
+                             int64_t t_ns, ImageKind kind)
+    : width_(width),
+      height_(height),
+      t_ns_(t_ns),
+      kind_(kind),
+      values_(std::move(values)),
+      valid_(std::move(valid)) {
   CHECK_GT(width_, 0);
   CHECK_GT(height_, 0);
   CHECK_EQ(values_.size(), static_cast<size_t>(width_) * height_);

@@ -1,24 +1,36 @@
 #pragma once
-// TrackingImage: the "negative" image Ibar = 255 - G * I onto which the map is
-// warped (0 = strong recent events, 255 = blank). A contiguous row-major float
-// grid in RECTIFIED left-camera pixels, plus a validity mask (1 inside the
-// rectified image), wrapped for Ceres as Grid2D + BiCubicInterpolator.
+// TrackingImage: a float image in RECTIFIED left- (or right-) camera pixels
+// that the solvers sample: either the "negative" tracking image
+// Ibar = 255 - G * I onto which the map is warped (0 = strong recent events,
+// 255 = blank; kind kNegative), or a positive image I (0..255, the time
+// surface the stereo mapper matches; kind kPositive). A contiguous row-major
+// float grid plus a validity mask (1 inside the rectified image).
 //
 // Pixel convention: x = column, y = row. Ceres' interpolator takes (row, col):
-// Sample() is the only place that swaps them. Derivatives come from the
-// bicubic (Catmull-Rom) interpolator itself, so they are exactly consistent
-// with the sampled values (no separate Sobel gradient).
+// this class is the only place that swaps them.
+//
+// Sampling: ONE bicubic sampler for the whole program (cost, degeneracy
+// analyser, point selection, snapshots, mapper): Catmull-Rom, the formula of
+// Ceres' BiCubicInterpolator (CubicHermiteSpline on a clamped grid), inlined
+// where the 4x4 neighbourhood lies inside the image and Ceres' own
+// interpolator at the borders. Derivatives are those of the interpolant, so
+// they are exactly consistent with the sampled values (no separate Sobel
+// gradient). SampleCeres() is the Ceres reference (tests), Sample<Jet>() the
+// autodiff path.
 //
 // Ownership: the grid points into values_ and the interpolator refers to the
 // grid, so a TrackingImage is neither copyable nor movable; hold it by
 // std::unique_ptr / std::shared_ptr.
 #include <ceres/cubic_interpolation.h>
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
 
 namespace evtrack {
+
+enum class ImageKind { kNegative, kPositive };
 
 class TrackingImage {
  public:
@@ -26,13 +38,15 @@ class TrackingImage {
   using Interpolator = ceres::BiCubicInterpolator<Grid>;
 
   // values: width*height, row-major; valid: same size (empty = all valid).
-  TrackingImage(int width, int height, std::vector<float> values, std::vector<uint8_t> valid, int64_t t_ns);
+  TrackingImage(int width, int height, std::vector<float> values, std::vector<uint8_t> valid, int64_t t_ns,
+                ImageKind kind = ImageKind::kNegative);
   TrackingImage(const TrackingImage&) = delete;
   TrackingImage& operator=(const TrackingImage&) = delete;
 
   int width() const { return width_; }
   int height() const { return height_; }
   int64_t t_ns() const { return t_ns_; }
+  ImageKind kind() const { return kind_; }
   const std::vector<float>& values() const { return values_; }
   const std::vector<uint8_t>& valid() const { return valid_; }
   float at(int x, int y) const { return values_[static_cast<size_t>(y) * width_ + x]; }
@@ -44,10 +58,27 @@ class TrackingImage {
     const int xi = static_cast<int>(x + 0.5), yi = static_cast<int>(y + 0.5);
     return valid_[static_cast<size_t>(yi) * width_ + xi] != 0;
   }
-  // Bicubic value and derivatives d/dx (column) and d/dy (row). Any output
-  // pointer may be null for the derivatives.
+  // Bicubic value and derivatives d/dx (column) and d/dy (row); either
+  // derivative pointer may be null.
   void Sample(double x, double y, double* value, double* dvalue_dx, double* dvalue_dy) const {
-    interpolator_->Evaluate(y, x, value, dvalue_dy, dvalue_dx);
+    const int c = static_cast<int>(std::floor(x)), r = static_cast<int>(std::floor(y));
+    if (c < 1 || r < 1 || c + 2 >= width_ || r + 2 >= height_) {
+      SampleCeres(x, y, value, dvalue_dx, dvalue_dy);
+      return;
+    }
+    const double fx = x - c, fy = y - r;
+    const float* g = values_.data() + static_cast<size_t>(r - 1) * width_ + (c - 1);
+    double f[4], df[4];
+    for (int k = 0; k < 4; ++k, g += width_) Hermite(g[0], g[1], g[2], g[3], fx, &f[k], &df[k]);
+    Hermite(f[0], f[1], f[2], f[3], fy, value, dvalue_dy);
+    if (dvalue_dx != nullptr) Hermite(df[0], df[1], df[2], df[3], fy, dvalue_dx, nullptr);
+  }
+  // Ceres' BiCubicInterpolator on the same grid (the reference of Sample).
+  void SampleCeres(double x, double y, double* value, double* dvalue_dx, double* dvalue_dy) const {
+    double dx, dy;
+    interpolator_->Evaluate(y, x, value, &dy, &dx);
+    if (dvalue_dx != nullptr) *dvalue_dx = dx;
+    if (dvalue_dy != nullptr) *dvalue_dy = dy;
   }
   // Same for Jets (autodiff).
   template <typename T>
@@ -56,8 +87,18 @@ class TrackingImage {
   }
 
  private:
+  // Ceres' CubicHermiteSpline (Catmull-Rom) on samples at -1, 0, 1, 2.
+  static void Hermite(double p0, double p1, double p2, double p3, double x, double* f, double* dfdx) {
+    const double a = 0.5 * (-p0 + 3.0 * p1 - 3.0 * p2 + p3);
+    const double b = 0.5 * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3);
+    const double c = 0.5 * (-p0 + p2);
+    *f = p1 + x * (c + x * (b + x * a));
+    if (dfdx != nullptr) *dfdx = c + x * (2.0 * b + 3.0 * a * x);
+  }
+
   int width_, height_;
   int64_t t_ns_;
+  ImageKind kind_;
   std::vector<float> values_;
   std::vector<uint8_t> valid_;
   std::unique_ptr<Grid> grid_;

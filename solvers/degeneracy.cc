@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "solvers/fast_sample.h"
+#include "core/projection.h"
 
 namespace evtrack {
 
@@ -25,15 +25,10 @@ bool ParseLambdaMode(const std::string& name, LambdaMode* m) {
   return false;
 }
 
-void DegeneracyOptions::Read(YamlReader& r) {
-  r.Get("esvo_batch_size", &esvo_batch_size);
-  r.Finish();
-}
-
 bool DegeneracyOptions::Check(std::string* why) const {
   if (esvo_batch_size < 6) {
-    *why = "degeneracy.esvo_batch_size must be >= 6 (a 6x6 J^T J needs 6 points), got " +
-           std::to_string(esvo_batch_size);
+    *why = KeyError("degeneracy.esvo_batch_size",
+                    "must be >= 6 (a 6x6 J^T J needs 6 points), got " + std::to_string(esvo_batch_size));
     return false;
   }
   return true;
@@ -80,18 +75,17 @@ DegeneracyResult DegeneracyAnalyzer::Analyze(const TrackingImage& image, const P
     for (int r = 0; r < 6; ++r)
       for (int c = r; c < 6; ++c) (*H)(r, c) = (*H)(c, r) = h[k++];
   };
-  const double fx = cam.fx, fy = cam.fy, cx = cam.cx, cy = cam.cy;
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d p = R * points_ref[i] + t;
-    if (p.z() > 1e-9) {
-      const double iz = 1.0 / p.z();
-      const double u = fx * p.x() * iz + cx, v = fy * p.y() * iz + cy;
+    double u, v;
+    if (ProjectRectified(cam, p, &u, &v)) {
       if (image.IsValid(u, v)) {
         double val, gx, gy;
-        internal::FastSample(image, u, v, &val, &gx, &gy);
+        image.Sample(u, v, &val, &gx, &gy);
         if (val > 255.0) gx = gy = 0.0;  // clamped like the cost (Catmull-Rom overshoot)
-        // a = dI/du * du/dp; rotation part p x a.
-        const double a0 = gx * fx * iz, a1 = gy * fy * iz, a2 = -(a0 * p.x() + a1 * p.y()) * iz;
+        // a = dI/dp (translation part); rotation part p x a.
+        const Eigen::Vector3d a = PullBackImageGradient(cam, p, gx, gy);
+        const double a0 = a.x(), a1 = a.y(), a2 = a.z();
         const double j[6] = {
             a0, a1, a2, p.y() * a2 - p.z() * a1, p.z() * a0 - p.x() * a2, p.x() * a1 - p.y() * a0};
         int k = 0;

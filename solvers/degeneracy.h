@@ -39,8 +39,14 @@ bool ParseLambdaMode(const std::string& name, LambdaMode* m);  // canonical|esvo
 
 struct DegeneracyOptions {
   int esvo_batch_size = 300;
-  void Read(YamlReader& r);
+
+  template <class Self, class V>
+  static void Fields(Self& s, V&& v) {
+    v("esvo_batch_size", s.esvo_batch_size);
+  }
+  void Read(YamlReader& r) { ReadFields(r, this); }
   bool Check(std::string* why) const;
+  YAML::Node ToYaml() const { return FieldsToYaml(*this); }
 };
 
 struct DegeneracyResult {

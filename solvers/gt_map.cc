@@ -6,49 +6,20 @@
 
 namespace evtrack {
 
-void GtMapOptions::Read(YamlReader& r) {
-  r.Get("event_window_s", &event_window_s);
-  r.Get("rate_hz", &rate_hz);
-  r.Get("min_points", &min_points);
-  r.Get("min_depth_m", &min_depth_m);
-  r.Get("max_depth_m", &max_depth_m);
-  r.Get("max_depth_offset_s", &max_depth_offset_s);
-  r.Finish();
-}
-
 bool GtMapOptions::Check(std::string* why) const {
-  if (!(event_window_s > 0.0 && event_window_s <= 1.0)) {
-    *why = "gt_map.event_window_s must be in (0, 1] s, got " + std::to_string(event_window_s);
+  auto fail = [why](const char* key, const std::string& msg) {
+    *why = KeyError(std::string("gt_map.") + key, msg);
     return false;
-  }
-  if (!(rate_hz > 0.0 && rate_hz <= 1000.0)) {
-    *why = "gt_map.rate_hz must be in (0, 1000], got " + std::to_string(rate_hz);
-    return false;
-  }
-  if (min_points < 1) {
-    *why = "gt_map.min_points must be >= 1, got " + std::to_string(min_points);
-    return false;
-  }
-  if (!(min_depth_m > 0.0 && max_depth_m > min_depth_m)) {
-    *why = "gt_map: need 0 < min_depth_m < max_depth_m";
-    return false;
-  }
-  if (!(max_depth_offset_s >= 0.0)) {
-    *why = "gt_map.max_depth_offset_s must be >= 0";
-    return false;
-  }
+  };
+  if (!(event_window_s > 0.0 && event_window_s <= 1.0))
+    return fail("event_window_s", "must be in (0, 1] s, got " + std::to_string(event_window_s));
+  if (!(rate_hz > 0.0 && rate_hz <= 1000.0))
+    return fail("rate_hz", "must be in (0, 1000], got " + std::to_string(rate_hz));
+  if (min_points < 1) return fail("min_points", "must be >= 1, got " + std::to_string(min_points));
+  if (!(min_depth_m > 0.0)) return fail("min_depth_m", "must be > 0");
+  if (!(max_depth_m > min_depth_m)) return fail("max_depth_m", "must be > min_depth_m");
+  if (!(max_depth_offset_s >= 0.0)) return fail("max_depth_offset_s", "must be >= 0");
   return true;
-}
-
-YAML::Node GtMapOptions::ToYaml() const {
-  YAML::Node n;
-  n["event_window_s"] = event_window_s;
-  n["rate_hz"] = rate_hz;
-  n["min_points"] = min_points;
-  n["min_depth_m"] = min_depth_m;
-  n["max_depth_m"] = max_depth_m;
-  n["max_depth_offset_s"] = max_depth_offset_s;
-  return n;
 }
 
 GtMapBuilder::GtMapBuilder(const GtMapOptions& options, const StereoRig& rig, const Trajectory* groundtruth,

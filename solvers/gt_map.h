@@ -33,9 +33,19 @@ struct GtMapOptions {
   double min_depth_m = 0.05;
   double max_depth_m = 1000.0;
   double max_depth_offset_s = 0.03;  // depth frame must lie this close to t
-  void Read(YamlReader& r);
-  bool Check(std::string* why) const;
-  YAML::Node ToYaml() const;
+
+  template <class Self, class V>
+  static void Fields(Self& s, V&& v) {
+    v("event_window_s", s.event_window_s);
+    v("rate_hz", s.rate_hz);
+    v("min_points", s.min_points);
+    v("min_depth_m", s.min_depth_m);
+    v("max_depth_m", s.max_depth_m);
+    v("max_depth_offset_s", s.max_depth_offset_s);
+  }
+  void Read(YamlReader& r) { ReadFields(r, this); }
+  bool Check(std::string* why) const;  // keys named "gt_map.*"
+  YAML::Node ToYaml() const { return FieldsToYaml(*this); }
 };
 
 struct GtMapRefresh {

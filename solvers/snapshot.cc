@@ -4,6 +4,8 @@
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/projection.h"
+
 namespace evtrack {
 
 std::vector<uint8_t> RenderMapOverlay(const TrackingImage& image, const PinholeCamera& cam,
@@ -18,9 +20,9 @@ std::vector<uint8_t> RenderMapOverlay(const TrackingImage& image, const PinholeC
   const SE3 T_cam_world = T_world_cam.inverse();
   for (const MapPoint& mp : map.points) {
     const Eigen::Vector3d p = T_cam_world * mp.p_world;
-    if (!(p.z() > 1e-3)) continue;
-    const int x = static_cast<int>(std::lround(cam.fx * p.x() / p.z() + cam.cx));
-    const int y = static_cast<int>(std::lround(cam.fy * p.y() / p.z() + cam.cy));
+    double u, v;
+    if (!ProjectRectified(cam, p, &u, &v)) continue;
+    const int x = static_cast<int>(std::lround(u)), y = static_cast<int>(std::lround(v));
     if (x < 0 || y < 0 || x >= W || y >= H) continue;
     uint8_t* px = &bgr[3 * (static_cast<size_t>(y) * W + x)];
     px[0] = 0;

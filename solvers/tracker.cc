@@ -8,56 +8,17 @@
 #include <ctime>
 #include <random>
 
+#include "core/projection.h"
 #include "costs/alignment_cost.h"
 #include "costs/robust_loss.h"
-#include "solvers/fast_sample.h"
+#include "solvers/point_selection.h"
+#include "solvers/vo/motion_model.h"
 
 namespace evtrack {
 
-namespace {
-double MsSince(double t0_ms) { return ThreadCpuMs() - t0_ms; }
-bool Project(const PinholeCamera& cam, const Eigen::Vector3d& p, double* u, double* v) {
-  if (!(p.z() > kMinDepth)) return false;
-  *u = cam.fx * p.x() / p.z() + cam.cx;
-  *v = cam.fy * p.y() / p.z() + cam.cy;
-  return true;
-}
-}  // namespace
-
-double ThreadCpuMs() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
-uint64_t MixSeed(uint64_t seed, uint64_t stream) {
-  uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (stream + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
 void TrackerOptions::Read(YamlReader& r) {
-  r.Get("parameterization", &parameterization);
-  r.Get("loss", &loss);
-  r.Get("loss_scale", &loss_scale);
-  r.Get("max_points", &max_points);
-  r.Get("max_iterations", &max_iterations);
-  r.Get("points_per_block", &points_per_block);
-  r.Get("autodiff", &autodiff);
-  r.Get("linear_solver", &linear_solver);
-  r.Get("function_tolerance", &function_tolerance);
-  r.Get("parameter_tolerance", &parameter_tolerance);
-  r.Get("initial_trust_region_radius", &initial_trust_region_radius);
-  r.Get("min_valid_points", &min_valid_points);
-  r.Get("max_jump_m", &max_jump_m);
-  r.Get("max_jump_deg", &max_jump_deg);
-  r.Get("inlier_residual", &inlier_residual);
-  r.Get("min_inlier_fraction", &min_inlier_fraction);
-  r.Get("motion_model", &motion_model);
-  r.Finish();
-  std::string why;
-  if (!Check(&why)) throw Error(r.file() + ": " + why);
+  ReadFields(r, this);
+  CheckOrThrow(*this, r.file());
 }
 
 bool TrackerOptions::Check(std::string* why) const {
@@ -65,16 +26,16 @@ bool TrackerOptions::Check(std::string* why) const {
   if (std::find(params.begin(), params.end(), parameterization) == params.end()) {
     std::string known;
     for (const std::string& p : params) known += (known.empty() ? "" : "|") + p;
-    *why = "key 'tracker.parameterization': unknown '" + parameterization + "' (known: " + known + ")";
+    *why = KeyError("tracker.parameterization", "unknown '" + parameterization + "' (known: " + known + ")");
     return false;
   }
   std::string loss_why;
   if (!CheckLoss(loss, loss_scale, &loss_why)) {
-    *why = "key 'tracker.loss' / 'tracker.loss_scale': " + loss_why;
+    *why = KeyError("tracker.loss", loss_why);
     return false;
   }
   auto fail = [why](const std::string& key, const std::string& msg) {
-    *why = "key 'tracker." + key + "' " + msg;
+    *why = KeyError("tracker." + key, msg);
     return false;
   };
   if (max_points < 6) return fail("max_points", "must be >= 6, got " + std::to_string(max_points));
@@ -93,31 +54,16 @@ bool TrackerOptions::Check(std::string* why) const {
   if (!(inlier_residual > 0.0)) return fail("inlier_residual", "must be > 0");
   if (!(min_inlier_fraction >= 0.0 && min_inlier_fraction <= 1.0))
     return fail("min_inlier_fraction", "must be in [0, 1]");
-  if (motion_model != "none" && motion_model != "constant_velocity")
-    return fail("motion_model", "must be none or constant_velocity, got '" + motion_model + "'");
+  if (min_valid_points > max_points)
+    return fail("min_valid_points", "must be <= tracker.max_points (" + std::to_string(max_points) +
+                                        "), got " + std::to_string(min_valid_points));
+  const std::vector<std::string> models = MotionModelNames();
+  if (std::find(models.begin(), models.end(), motion_model) == models.end()) {
+    std::string known;
+    for (const std::string& m : models) known += (known.empty() ? "" : "|") + m;
+    return fail("motion_model", "unknown '" + motion_model + "' (known: " + known + ")");
+  }
   return true;
-}
-
-YAML::Node TrackerOptions::ToYaml() const {
-  YAML::Node n;
-  n["parameterization"] = parameterization;
-  n["loss"] = loss;
-  n["loss_scale"] = loss_scale;
-  n["max_points"] = max_points;
-  n["max_iterations"] = max_iterations;
-  n["points_per_block"] = points_per_block;
-  n["autodiff"] = autodiff;
-  n["linear_solver"] = linear_solver;
-  n["function_tolerance"] = function_tolerance;
-  n["parameter_tolerance"] = parameter_tolerance;
-  n["initial_trust_region_radius"] = initial_trust_region_radius;
-  n["min_valid_points"] = min_valid_points;
-  n["max_jump_m"] = max_jump_m;
-  n["max_jump_deg"] = max_jump_deg;
-  n["inlier_residual"] = inlier_residual;
-  n["min_inlier_fraction"] = min_inlier_fraction;
-  n["motion_model"] = motion_model;
-  return n;
 }
 
 Tracker::Tracker(const TrackerOptions& options) : options_(options) {
@@ -138,10 +84,10 @@ void CountValidInliers(const TrackingImage& image, const PinholeCamera& cam,
   const Eigen::Vector3d& t = T_cur_ref.translation();
   for (const Eigen::Vector3d& p_ref : points_ref) {
     double u, v;
-    if (!Project(cam, R * p_ref + t, &u, &v) || !image.IsValid(u, v)) continue;
+    if (!ProjectRectified(cam, R * p_ref + t, &u, &v) || !image.IsValid(u, v)) continue;
     ++*valid;
-    double r, gx, gy;
-    internal::FastSample(image, u, v, &r, &gx, &gy);
+    double r;
+    image.Sample(u, v, &r, nullptr, nullptr);
     if (std::abs(std::min(r, kBlankResidual)) <= inlier_residual) ++*inliers;
   }
 }
@@ -149,37 +95,13 @@ void CountValidInliers(const TrackingImage& image, const PinholeCamera& cam,
 int Tracker::SelectPoints(const SemiDenseMap& map, const SE3& T_world_cam_init, const PinholeCamera& cam,
                           const TrackingImage& image, uint64_t seed, std::vector<Eigen::Vector3d>* points_ref,
                           SE3* T_cur_ref_init) const {
-  const SE3 T_ref_world = map.T_world_ref.inverse();
-  *T_cur_ref_init = T_world_cam_init.inverse() * map.T_world_ref;
-  const SE3 T_cur_world = T_world_cam_init.inverse();
-  const Eigen::Matrix3d R = T_cur_world.rotation();
-  const Eigen::Vector3d t = T_cur_world.translation();
-  std::vector<uint32_t> candidates;
-  candidates.reserve(map.points.size());
-  for (size_t i = 0; i < map.points.size(); ++i) {
-    double u, v;
-    if (Project(cam, R * map.points[i].p_world + t, &u, &v) && image.IsValid(u, v))
-      candidates.push_back(static_cast<uint32_t>(i));
-  }
-  const size_t n = candidates.size();
-  const size_t m = std::min<size_t>(n, static_cast<size_t>(options_.max_points));
-  std::mt19937_64 rng(MixSeed(seed, 0));
-  for (size_t i = 0; i < m && m < n; ++i) {
-    // Uniform in [i, n): 128-bit multiply (Lemire), no modulo bias worth noting.
-    const uint64_t span = n - i;
-    const size_t j = i + static_cast<size_t>((static_cast<unsigned __int128>(rng()) * span) >> 64);
-    std::swap(candidates[i], candidates[j]);
-  }
-  points_ref->resize(m);
-  const Eigen::Matrix3d Rr = T_ref_world.rotation();
-  const Eigen::Vector3d tr = T_ref_world.translation();
-  for (size_t i = 0; i < m; ++i) (*points_ref)[i] = Rr * map.points[candidates[i]].p_world + tr;
-  return static_cast<int>(n);
+  return SelectMapPoints(map, T_world_cam_init, cam, image, options_.max_points, seed, points_ref,
+                         T_cur_ref_init);
 }
 
 TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
                            const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref_init) const {
-  const double t0 = ThreadCpuMs();
+  const CpuTimer timer;
   TrackResult res;
   res.T_cur_ref = T_cur_ref_init;
   FrameRecord& rec = res.record;
@@ -192,7 +114,7 @@ TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
     res.T_cur_ref = T_cur_ref_init;
     rec.lost = true;
     rec.lost_reason = why;
-    rec.solve_ms = MsSince(t0);
+    rec.solve_ms = timer.ElapsedMs();
     return res;
   };
   if (rec.points_sampled < options_.min_valid_points)
@@ -249,17 +171,17 @@ TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
   }
   res.ok = true;
   res.T_cur_ref = T;
-  rec.solve_ms = MsSince(t0);
+  rec.solve_ms = timer.ElapsedMs();
   return res;
 }
 
 TrackResult Tracker::Track(const TrackingImage& image, const SemiDenseMap& map, const SE3& T_world_cam_init,
                            const PinholeCamera& cam, uint64_t seed, SE3* T_world_cam) const {
-  const double t0 = ThreadCpuMs();
+  const CpuTimer timer;
   std::vector<Eigen::Vector3d> pts;
   SE3 T_cur_ref_init;
   SelectPoints(map, T_world_cam_init, cam, image, seed, &pts, &T_cur_ref_init);
-  const double select_ms = MsSince(t0);
+  const double select_ms = timer.ElapsedMs();
   TrackResult r = Solve(image, cam, pts, T_cur_ref_init);
   r.record.solve_ms += select_ms;
   r.record.points_map = static_cast<int>(map.size());

@@ -30,8 +30,10 @@
 
 #include "core/camera.h"
 #include "core/config.h"
+#include "core/cpu_time.h"
 #include "core/geometry.h"
 #include "core/map.h"
+#include "core/random.h"
 #include "costs/pose_parameterization.h"
 #include "representations/tracking_image.h"
 #include "solvers/frame_record.h"
@@ -55,11 +57,33 @@ struct TrackerOptions {
   double max_jump_deg = 10.0;
   double inlier_residual = 200.0;     // r <= this at the solution = inlier (on event evidence; blank = 255)
   double min_inlier_fraction = 0.05;  // of the sampled points, at the solution
-  std::string motion_model = "constant_velocity";  // none (last pose, as ESVO) | constant_velocity
+  std::string motion_model =
+      "constant_velocity";  // solvers/vo/motion_model.h: none (last pose, as ESVO) | constant_velocity
 
-  void Read(YamlReader& r);  // reads the keys above, then r.Finish()
-  bool Check(std::string* why) const;
-  YAML::Node ToYaml() const;
+  template <class Self, class V>
+  static void Fields(Self& s, V&& v) {
+    v("parameterization", s.parameterization);
+    v("loss", s.loss);
+    v("loss_scale", s.loss_scale);
+    v("max_points", s.max_points);
+    v("max_iterations", s.max_iterations);
+    v("points_per_block", s.points_per_block);
+    v("autodiff", s.autodiff);
+    v("linear_solver", s.linear_solver);
+    v("function_tolerance", s.function_tolerance);
+    v("parameter_tolerance", s.parameter_tolerance);
+    v("initial_trust_region_radius", s.initial_trust_region_radius);
+    v("min_valid_points", s.min_valid_points);
+    v("max_jump_m", s.max_jump_m);
+    v("max_jump_deg", s.max_jump_deg);
+    v("inlier_residual", s.inlier_residual);
+    v("min_inlier_fraction", s.min_inlier_fraction);
+    v("motion_model", s.motion_model);
+  }
+  // Reads the keys above, then Finish() and Check(); throws Error naming the file and key.
+  void Read(YamlReader& r);
+  bool Check(std::string* why) const;  // keys named "tracker.*"
+  YAML::Node ToYaml() const { return FieldsToYaml(*this); }
 };
 
 struct TrackResult {
@@ -102,13 +126,5 @@ class Tracker {
 void CountValidInliers(const TrackingImage& image, const PinholeCamera& cam,
                        const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref,
                        double inlier_residual, int* valid, int* inliers);
-
-// CPU time of the calling thread in ms (CLOCK_THREAD_CPUTIME_ID): the
-// *_ms timings of FrameRecord are CPU time of the one tracking thread, so
-// they measure the work on one core even on a loaded machine.
-double ThreadCpuMs();
-
-// Deterministic 64-bit mixing of a seed and a stream index (splitmix64).
-uint64_t MixSeed(uint64_t seed, uint64_t stream);
 
 }  // namespace evtrack

@@ -1,23 +1,58 @@
 #include "solvers/tracker_config.h"
 
 #include "representations/representation.h"
+#include "solvers/vo/estimator.h"
+#include "solvers/vo/map_source.h"
 
 namespace evtrack {
 
-void PipelineOptions::Read(YamlReader& r) {
-  r.Get("tracking_rate_hz", &tracking_rate_hz);
-  r.Finish();
-}
+const char* ReinitModeName(ReinitMode m) { return m == ReinitMode::kGroundTruth ? "gt" : "map"; }
 
 bool PipelineOptions::Check(std::string* why) const {
   if (!(tracking_rate_hz > 0.0 && tracking_rate_hz <= 10000.0)) {
-    *why = "key 'pipeline.tracking_rate_hz' must be in (0, 10000], got " + std::to_string(tracking_rate_hz);
+    *why = KeyError("pipeline.tracking_rate_hz",
+                    "must be in (0, 10000], got " + std::to_string(tracking_rate_hz));
+    return false;
+  }
+  if (map != "auto" && !FindMapSource(map)) {
+    std::string known;
+    for (const std::string& n : MapSourceNames()) known += "|" + n;
+    *why = KeyError("pipeline.map", "unknown map source '" + map + "' (known: auto" + known + ")");
+    return false;
+  }
+  if (reinit != "auto" && reinit != "gt" && reinit != "map") {
+    *why = KeyError("pipeline.reinit", "must be auto, gt or map, got '" + reinit + "'");
     return false;
   }
   return true;
 }
 
+std::string PipelineOptions::ResolveMap(bool sequence_has_depth) const {
+  if (map != "auto") return map;
+  return sequence_has_depth ? "gt" : "stereo";
+}
+
+bool PipelineOptions::ResolveReinit(const std::string& map_source, bool source_uses_ground_truth,
+                                    ReinitMode* mode, std::string* why) const {
+  if (reinit == "auto") {
+    *mode = source_uses_ground_truth ? ReinitMode::kGroundTruth : ReinitMode::kMap;
+    return true;
+  }
+  if (reinit == "gt" && !source_uses_ground_truth) {
+    *why = "reinit gt (restart from ground truth) is for tracking-only runs with --map gt; with --map " +
+           map_source + " use --reinit map";
+    return false;
+  }
+  *mode = reinit == "gt" ? ReinitMode::kGroundTruth : ReinitMode::kMap;
+  return true;
+}
+
 namespace {
+
+YAML::Node MapOrEmpty(const YAML::Node& n) {
+  return n.IsDefined() && n.IsMap() ? YAML::Clone(n) : YAML::Node(YAML::NodeType::Map);
+}
+
 TrackerConfig Parse(YamlReader r) {
   TrackerConfig c;
   c.file = r.file();
@@ -52,13 +87,22 @@ TrackerConfig Parse(YamlReader r) {
     CheckOrThrow(c.pipeline, c.file);
   }
   {
-    YamlReader g = r.Child("gt_map");
-    c.gt_map.Read(g);
-    CheckOrThrow(c.gt_map, c.file);
+    YamlReader e = r.Child("estimator");
+    e.Get("name", &c.estimator_name);
+    c.estimator_node = YAML::Clone(e.node());
+    CreateEstimator(c.estimator_name, &e, c.tracker);  // validates the block
+  }
+  for (const std::string& source : MapSourceNames()) {
+    const MapSourceRegistration* reg = FindMapSource(source);
+    if (!r.Has(reg->config_block)) continue;
+    YamlReader b = r.Child(reg->config_block);
+    c.map_source_nodes[reg->config_block] = YAML::Clone(b.node());
+    reg->effective_options(&b);  // validates the block
   }
   r.Finish();
   return c;
 }
+
 }  // namespace
 
 TrackerConfig TrackerConfig::FromFile(const std::string& path) { return Parse(YamlReader::FromFile(path)); }
@@ -68,16 +112,26 @@ TrackerConfig TrackerConfig::FromString(const std::string& text, const std::stri
 }
 
 std::unique_ptr<RepresentationPolicy> TrackerConfig::CreatePolicy() const {
-  YamlReader p(policy_node.IsDefined() && !policy_node.IsNull() ? YAML::Clone(policy_node)
-                                                                : YAML::Node(YAML::NodeType::Map),
-               file, "policy");
+  YamlReader p(MapOrEmpty(policy_node), file, "policy");
   return ::evtrack::CreatePolicy(policy_name, &p);
 }
 
 YamlReader TrackerConfig::RepresentationReader(const std::string& which) const {
-  const YAML::Node& n = which == "em" ? em_node : ts_node;
-  return YamlReader(n.IsDefined() && n.IsMap() ? YAML::Clone(n) : YAML::Node(YAML::NodeType::Map), file,
-                    "representations." + which);
+  return YamlReader(MapOrEmpty(which == "em" ? em_node : ts_node), file, "representations." + which);
+}
+
+YamlReader TrackerConfig::EstimatorReader() const {
+  YamlReader e(MapOrEmpty(estimator_node), file, "estimator");
+  e.Ignore("name");
+  return e;
+}
+
+YamlReader TrackerConfig::MapSourceReader(const std::string& source_name) const {
+  const MapSourceRegistration* reg = FindMapSource(source_name);
+  const std::string block = reg ? reg->config_block : source_name;
+  const auto it = map_source_nodes.find(block);
+  return YamlReader(it == map_source_nodes.end() ? YAML::Node(YAML::NodeType::Map) : MapOrEmpty(it->second),
+                    file, block);
 }
 
 void TrackerConfig::ValidateRepresentations(const StereoRig& rig) const {
@@ -92,19 +146,21 @@ YAML::Node TrackerConfig::ToYaml() const {
   n["name"] = name;
   n["policy"] = CreatePolicy()->ToYaml();
   YAML::Node reps;
-  reps["ts"] =
-      ts_node.IsDefined() && ts_node.IsMap() ? YAML::Clone(ts_node) : YAML::Node(YAML::NodeType::Map);
-  reps["em"] =
-      em_node.IsDefined() && em_node.IsMap() ? YAML::Clone(em_node) : YAML::Node(YAML::NodeType::Map);
+  reps["ts"] = MapOrEmpty(ts_node);
+  reps["em"] = MapOrEmpty(em_node);
   n["representations"] = reps;
   n["tracker"] = tracker.ToYaml();
-  YAML::Node d;
-  d["esvo_batch_size"] = degeneracy.esvo_batch_size;
-  n["degeneracy"] = d;
-  YAML::Node p;
-  p["tracking_rate_hz"] = pipeline.tracking_rate_hz;
-  n["pipeline"] = p;
-  n["gt_map"] = gt_map.ToYaml();
+  n["degeneracy"] = degeneracy.ToYaml();
+  {
+    YamlReader e = EstimatorReader();
+    n["estimator"] = CreateEstimator(estimator_name, &e, tracker)->ToYaml();
+  }
+  n["pipeline"] = pipeline.ToYaml();
+  for (const std::string& source : MapSourceNames()) {
+    const MapSourceRegistration* reg = FindMapSource(source);
+    YamlReader b = MapSourceReader(source);
+    n[reg->config_block] = reg->effective_options(&b);
+  }
   return n;
 }
 

@@ -11,3 +11,8 @@ endif()
 add_test(NAME Install.FindPackageConsumer
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(Install.FindPackageConsumer PROPERTIES TIMEOUT 300)
+# ARCHITECTURE.md's layering: includes point down only, the costs tests link no
+# reader library, no type name is defined twice.
+add_test(NAME Layering.IncludesLinksTypeNames
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})

@@ -37,8 +37,12 @@ tracker:
   motion_model: constant_velocity   # none (last pose, as ESVO) | constant_velocity
 degeneracy:
   esvo_batch_size: 300
+estimator:
+  name: per_frame       # solvers/vo/estimator.h: per_frame (one problem per frame)
 pipeline:
   tracking_rate_hz: 100
+  map: auto             # auto (gt if the input has ground-truth depth, else stereo) | gt | stereo
+  reinit: auto          # after a loss: auto (gt with --map gt, else map) | gt | map
 gt_map:
   event_window_s: 0.02
   rate_hz: 20

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/io/sequence.h"
+#include "core/io/sim_folder.h"
 #include "core/sim/simulator.h"
 
 namespace evtrack {

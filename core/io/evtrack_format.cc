@@ -79,22 +79,6 @@ class FolderSequence : public Sequence {
 
 }  // namespace
 
-Status MakeDirs(const std::string& dir) {
-  if (dir.empty()) return Status::Error("empty folder name");
-  std::string cur;
-  size_t pos = 0;
-  while (pos != std::string::npos) {
-    pos = dir.find('/', pos + 1);
-    cur = dir.substr(0, pos);
-    if (cur.empty() || IsDir(cur)) continue;
-    if (mkdir(cur.c_str(), 0755) != 0 && errno != EEXIST)
-      return Status::Error(cur + ": cannot create folder (" + std::strerror(errno) + ")");
-  }
-  if (!IsDir(dir)) return Status::Error(dir + ": cannot create folder (a file is in the way?)");
-  if (access(dir.c_str(), W_OK) != 0) return Status::Error(dir + ": folder is not writable");
-  return Status::Ok();
-}
-
 Status SequenceFolderWriter::Open(const std::string& dir, const StereoRig& rig, int64_t t_begin_ns,
                                   bool with_depth) {
   dir_ = dir;
@@ -195,6 +179,10 @@ Status WriteSequenceFolder(const Sequence& src, const std::string& dir, int64_t 
   source["slice_begin"] = FormatSec9(t0);
   source["slice_end"] = FormatSec9(t1);
   return w.Finish(src.name(), t1, gt, source);
+}
+
+bool SafeToWriteSequenceFolder(const std::string& dir) {
+  return IsSequenceFolder(dir) || IsMissingOrEmptyDir(dir);
 }
 
 bool IsSequenceFolder(const std::string& path) { return IsDir(path) && IsFile(path + "/sequence.yaml"); }

@@ -20,14 +20,12 @@
 #include <memory>
 #include <string>
 
+#include "core/files.h"
 #include "core/io/h5_depth.h"
 #include "core/io/h5_events.h"
 #include "core/io/sequence.h"
 
 namespace evtrack {
-
-// Creates `dir` and its parents (like mkdir -p); errors name the folder.
-Status MakeDirs(const std::string& dir);
 
 // Writes a sequence folder piece by piece (streaming): open, append events
 // per camera and depth frames in time order, then Finish.
@@ -64,6 +62,10 @@ Status WriteSequenceFolder(const Sequence& src, const std::string& dir, int64_t 
 
 // True if `path` is a folder containing sequence.yaml.
 bool IsSequenceFolder(const std::string& path);
+
+// True if `dir` is missing, empty, or an existing sequence folder (which a
+// writer may replace): what `simulate` and `convert` accept as --out.
+bool SafeToWriteSequenceFolder(const std::string& dir);
 Status OpenSequenceFolder(const std::string& dir, std::unique_ptr<Sequence>* out);
 // Adds the "evtrack" folder format to the registry (formats.cc).
 void RegisterSequenceFolderFormat();

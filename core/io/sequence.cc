@@ -6,19 +6,6 @@
 
 namespace evtrack {
 
-size_t DepthSource::Nearest(int64_t t) const {
-  size_t best = 0;
-  int64_t best_dt = INT64_MAX;
-  for (size_t i = 0; i < size(); ++i) {
-    const int64_t dt = std::llabs(t_ns(i) - t);
-    if (dt < best_dt) {
-      best_dt = dt;
-      best = i;
-    }
-  }
-  return best;
-}
-
 Status ForEachEventChunk(EventSource* src, int64_t t_begin_ns, int64_t step_ns,
                          const std::function<Status(const EventStream& chunk)>& fn, int64_t t_stop_ns) {
   if (step_ns <= 0) step_ns = 1;

@@ -67,8 +67,21 @@ class DepthSource {
   virtual size_t size() const = 0;
   virtual int64_t t_ns(size_t i) const = 0;
   virtual Status Read(size_t i, std::vector<float>* depth_m) = 0;
-  // Index of the frame with the stamp nearest to t_ns (size() must be > 0).
-  size_t Nearest(int64_t t_ns) const;
+  // Index of the frame with the stamp nearest to t (size() must be > 0;
+  // the first of equally near frames). Inline: the interface needs no
+  // reader library.
+  size_t Nearest(int64_t t) const {
+    size_t best = 0;
+    int64_t best_dt = INT64_MAX;
+    for (size_t i = 0; i < size(); ++i) {
+      const int64_t dt = t_ns(i) > t ? t_ns(i) - t : t - t_ns(i);
+      if (dt < best_dt) {
+        best_dt = dt;
+        best = i;
+      }
+    }
+    return best;
+  }
 };
 
 struct EventCounts {

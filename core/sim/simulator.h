@@ -105,11 +105,5 @@ struct SimulationSpec {
 Scene MakeSpecScene(const SimulationSpec& spec, uint64_t seed);
 std::unique_ptr<Motion> MakeSpecMotion(const SimulationSpec& spec, uint64_t seed, const Scene& scene);
 
-// Simulates `spec` with `options` (options.seed drives scene, motion and
-// events) and writes the project's sequence folder `dir` (evtrack_format.h),
-// with the simulator parameters under `source:` in sequence.yaml.
-Status SimulateToFolder(const std::string& name, const SimulationSpec& spec, const SimulatorOptions& options,
-                        const std::string& dir, SimulationSummary* summary);
-
 }  // namespace sim
 }  // namespace evtrack

@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/random.h"
+
 namespace evtrack {
 namespace sim {
 
@@ -73,9 +75,6 @@ MipTexture MakeOfficeTexture(uint64_t seed, int width, int height, double texels
 MipTexture MakePosterTexture(uint64_t seed, int width, int height, double texels_per_m);
 // "checkerboard": squares of ~15 cm (seed jitters size and phase), 0.1 / 0.9.
 MipTexture MakeCheckerTexture(uint64_t seed, int width, int height, double texels_per_m);
-
-// splitmix64, used to derive independent seeds from one.
-uint64_t MixSeed(uint64_t seed, uint64_t stream);
 
 }  // namespace sim
 }  // namespace evtrack

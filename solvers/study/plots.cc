@@ -10,7 +10,7 @@ namespace evtrack {
 
 namespace fs = std::filesystem;
 
-Status WritePlotIndex(const SweepConfig& c, const std::string& out_dir, const std::vector<RunResult>& results,
+Status WritePlotIndex(const SweepConfig& c, const std::string& out_dir, const std::vector<StudyRun>& results,
                       const std::vector<Trajectory>& gts, std::string* index_path) {
   const fs::path plots = fs::path(out_dir) / "plots";
   std::error_code ec;
@@ -34,9 +34,9 @@ Status WritePlotIndex(const SweepConfig& c, const std::string& out_dir, const st
       js["groundtruth"] = fs::absolute(gt_path).string();
     }
     // First finished trial per column, in sweep order.
-    std::map<std::string, const RunResult*> first;
+    std::map<std::string, const StudyRun*> first;
     std::vector<std::string> order;
-    for (const RunResult& r : results) {
+    for (const StudyRun& r : results) {
       if (r.sequence != s.name) continue;
       auto it = first.find(r.column);
       if (it == first.end()) order.push_back(r.column);
@@ -45,7 +45,7 @@ Status WritePlotIndex(const SweepConfig& c, const std::string& out_dir, const st
     nlohmann::json runs = nlohmann::json::array();
     nlohmann::json snaps = nlohmann::json::array();
     for (const std::string& col : order) {
-      const RunResult& r = *first[col];
+      const StudyRun& r = *first[col];
       const fs::path run = fs::path(out_dir) / r.rel_dir;
       nlohmann::json jr = {{"column", r.column}, {"trial", r.trial}, {"failed", r.failed}};
       if (fs::exists(run / "trajectory_aligned.txt", ec))

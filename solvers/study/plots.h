@@ -19,7 +19,7 @@ namespace evtrack {
 // gts: ground truth per sequence name (same order as config.sequences; an
 // empty trajectory skips that sequence's pose plot).
 Status WritePlotIndex(const SweepConfig& config, const std::string& out_dir,
-                      const std::vector<RunResult>& results, const std::vector<Trajectory>& gts,
+                      const std::vector<StudyRun>& results, const std::vector<Trajectory>& gts,
                       std::string* index_path);
 
 // Runs `python script OUT/plots/index.json`. Returns the exit code; the

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/io/tum.h"
+#include "solvers/run_summary.h"
 
 namespace evtrack {
 
@@ -24,117 +25,27 @@ double Accumulator::Std() const {
 
 Accumulator Accumulator::FromJson(const nlohmann::json& j) {
   Accumulator a;
-  a.n = j.value("n", int64_t{0});
-  a.sum = j.value("sum", 0.0);
-  a.sum2 = j.value("sum2", 0.0);
+  a.n = j.at("n").get<int64_t>();
+  a.sum = j.at("sum").get<double>();
+  a.sum2 = j.at("sum2").get<double>();
   return a;
 }
 
-Status ReadTextFile(const std::string& path, std::string* text) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return Status::Error(path + ": cannot open file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  *text = ss.str();
-  return Status::Ok();
-}
-
-Status WriteFileAtomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp." + std::to_string(getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) return Status::Error(tmp + ": cannot write file");
-    f << text;
-    f.flush();
-    if (!f) return Status::Error(tmp + ": write failed");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) return Status::Error(path + ": cannot rename into place: " + ec.message());
-  return Status::Ok();
-}
-
-namespace {
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::stringstream ss(line);
-  while (std::getline(ss, cell, ',')) out.push_back(cell);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
-bool ToDouble(const std::string& s, double* v) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  *v = std::strtod(s.c_str(), &end);
-  return end && *end == '\0' && std::isfinite(*v);
-}
-
-}  // namespace
-
-Status ReadFrameStats(const std::string& path, FrameStats* out) {
-  std::ifstream f(path);
-  if (!f) return Status::Error(path + ": cannot open file");
-  std::string line;
-  if (!std::getline(f, line)) return Status::Error(path + ": empty file (expected a header line)");
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  const std::vector<std::string> header = SplitCsv(line);
-  std::map<std::string, size_t> col;
-  for (size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
-  auto idx = [&](const char* name) -> long { return col.count(name) ? static_cast<long>(col[name]) : -1; };
-  const long c_rep = idx("representation"), c_it = idx("iterations"), c_ts = idx("ts_build_ms"),
-             c_em = idx("em_build_ms"), c_deg = idx("degeneracy_ms"), c_solve = idx("solve_ms"),
-             c_lost = idx("lost");
+Status ReadFrameStats(const std::string& path, FrameStats* out, std::vector<FrameRecord>* frames) {
+  std::vector<FrameRecord> local;
+  std::vector<FrameRecord>& recs = frames ? *frames : local;
+  EVTRACK_RETURN_IF_ERROR(ReadFramesCsv(path, &recs));
   FrameStats s;
-  int line_no = 1;
-  while (std::getline(f, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    const std::vector<std::string> cells = SplitCsv(line);
-    if (cells.size() != header.size())
-      return Status::Error(path + ":" + std::to_string(line_no) + ": " + std::to_string(cells.size()) +
-                           " columns, the header has " + std::to_string(header.size()));
-    auto num = [&](long c, double* v) -> Status {
-      if (c < 0) {
-        *v = 0;
-        return Status::Ok();
-      }
-      if (!ToDouble(cells[static_cast<size_t>(c)], v))
-        return Status::Error(path + ":" + std::to_string(line_no) + ": column '" +
-                             header[static_cast<size_t>(c)] + "': not a number: '" +
-                             cells[static_cast<size_t>(c)] + "'");
-      return Status::Ok();
-    };
-    double it, ts, em, deg, solve, lost;
-    EVTRACK_RETURN_IF_ERROR(num(c_it, &it));
-    EVTRACK_RETURN_IF_ERROR(num(c_ts, &ts));
-    EVTRACK_RETURN_IF_ERROR(num(c_em, &em));
-    EVTRACK_RETURN_IF_ERROR(num(c_deg, &deg));
-    EVTRACK_RETURN_IF_ERROR(num(c_solve, &solve));
-    if (c_lost >= 0) {
-      const std::string& l = cells[static_cast<size_t>(c_lost)];
-      if (l == "true" || l == "True") {
-        lost = 1;
-      } else if (l == "false" || l == "False") {
-        lost = 0;
-      } else {
-        EVTRACK_RETURN_IF_ERROR(num(c_lost, &lost));
-      }
-    } else {
-      lost = 0;
-    }
+  for (const FrameRecord& r : recs) {
     ++s.frames;
-    if (lost != 0) ++s.lost_frames;
-    if (c_rep >= 0 && cells[static_cast<size_t>(c_rep)] == "em") ++s.em_frames;
-    s.iterations.Add(it);
-    s.solve_ms.Add(solve);
-    s.frame_ms.Add(ts + em + deg + solve);
-    if (ts > 0) s.ts_build_ms.Add(ts);
-    if (em > 0) s.em_build_ms.Add(em);
-    if (deg > 0) s.degeneracy_ms.Add(deg);
+    if (r.lost) ++s.lost_frames;
+    if (r.representation == "em") ++s.em_frames;
+    s.iterations.Add(r.iterations);
+    s.solve_ms.Add(r.solve_ms);
+    s.frame_ms.Add(r.ts_build_ms + r.em_build_ms + r.degeneracy_ms + r.solve_ms);
+    if (r.ts_build_ms > 0) s.ts_build_ms.Add(r.ts_build_ms);
+    if (r.em_build_ms > 0) s.em_build_ms.Add(r.em_build_ms);
+    if (r.degeneracy_ms > 0) s.degeneracy_ms.Add(r.degeneracy_ms);
   }
   *out = s;
   return Status::Ok();
@@ -156,10 +67,10 @@ nlohmann::json StatsToJson(const FrameStats& s) {
 
 FrameStats StatsFromJson(const nlohmann::json& j) {
   FrameStats s;
-  s.frames = j.value("frames", int64_t{0});
-  s.lost_frames = j.value("lost_frames", int64_t{0});
-  s.em_frames = j.value("em_frames", int64_t{0});
-  auto acc = [&](const char* k) { return j.contains(k) ? Accumulator::FromJson(j[k]) : Accumulator(); };
+  s.frames = j.at("frames").get<int64_t>();
+  s.lost_frames = j.at("lost_frames").get<int64_t>();
+  s.em_frames = j.at("em_frames").get<int64_t>();
+  auto acc = [&](const char* k) { return Accumulator::FromJson(j.at(k)); };
   s.solve_ms = acc("solve_ms");
   s.frame_ms = acc("frame_ms");
   s.ts_build_ms = acc("ts_build_ms");
@@ -171,7 +82,7 @@ FrameStats StatsFromJson(const nlohmann::json& j) {
 
 }  // namespace
 
-nlohmann::json RunResult::ToJson() const {
+nlohmann::json StudyRun::ToJson() const {
   nlohmann::json j;
   j["sequence"] = sequence;
   j["variant"] = variant;
@@ -200,45 +111,53 @@ nlohmann::json RunResult::ToJson() const {
     j["rpe_trans_rmse_m"] = errors.rpe_trans_rmse_m;
     j["rpe_rot_rmse_deg"] = errors.rpe_rot_rmse_deg;
   }
+  j["ate_all_evaluated"] = ate_all_evaluated;
+  j["ate_all_rmse_m"] = ate_all_rmse_m;
+  j["map_source"] = map_source;
+  j["reinit"] = reinit;
   j["stats"] = StatsToJson(stats);
   j["realtime_factor"] = realtime_factor;
   j["wall_s"] = wall_s;
   return j;
 }
 
-Status RunResult::FromJson(const nlohmann::json& j, RunResult* out) {
+Status StudyRun::FromJson(const nlohmann::json& j, StudyRun* out) {
   try {
-    RunResult r;
+    StudyRun r;
     r.sequence = j.at("sequence").get<std::string>();
     r.variant = j.at("variant").get<std::string>();
     r.column = j.at("column").get<std::string>();
-    r.has_lambda = j.value("has_lambda", false);
-    r.lambda_known = j.value("lambda_known", false);
-    r.lambda_th = j.value("lambda_th", 0.0);
+    r.has_lambda = j.at("has_lambda").get<bool>();
+    r.lambda_known = j.at("lambda_known").get<bool>();
+    r.lambda_th = j.at("lambda_th").get<double>();
     r.trial = j.at("trial").get<int>();
-    r.seed = j.value("seed", int64_t{0});
-    r.key = j.value("key", std::string());
-    r.rel_dir = j.value("dir", std::string());
+    r.seed = j.at("seed").get<int64_t>();
+    r.key = j.at("key").get<std::string>();
+    r.rel_dir = j.at("dir").get<std::string>();
     r.failed = j.at("failed").get<bool>();
-    r.failure = j.value("failure", std::string());
+    r.failure = j.at("failure").get<std::string>();
     r.evaluated = j.at("evaluated").get<bool>();
     if (r.evaluated) {
       r.errors.matched_poses = j.at("matched_poses").get<size_t>();
-      r.errors.est_poses = j.value("est_poses", size_t{0});
-      r.errors.gt_poses = j.value("gt_poses", size_t{0});
+      r.errors.est_poses = j.at("est_poses").get<size_t>();
+      r.errors.gt_poses = j.at("gt_poses").get<size_t>();
       r.errors.ate_rmse_m = j.at("ate_rmse_m").get<double>();
       r.errors.ate_mean_m = j.at("ate_mean_m").get<double>();
       r.errors.ate_median_m = j.at("ate_median_m").get<double>();
       r.errors.ate_max_m = j.at("ate_max_m").get<double>();
       r.errors.rot_rmse_deg = j.at("rot_rmse_deg").get<double>();
-      r.errors.alignment.scale = j.value("scale", 1.0);
-      r.errors.rpe_pairs = j.value("rpe_pairs", size_t{0});
-      r.errors.rpe_trans_rmse_m = j.value("rpe_trans_rmse_m", 0.0);
-      r.errors.rpe_rot_rmse_deg = j.value("rpe_rot_rmse_deg", 0.0);
+      r.errors.alignment.scale = j.at("scale").get<double>();
+      r.errors.rpe_pairs = j.at("rpe_pairs").get<size_t>();
+      r.errors.rpe_trans_rmse_m = j.at("rpe_trans_rmse_m").get<double>();
+      r.errors.rpe_rot_rmse_deg = j.at("rpe_rot_rmse_deg").get<double>();
     }
-    if (j.contains("stats")) r.stats = StatsFromJson(j["stats"]);
-    r.realtime_factor = j.value("realtime_factor", 0.0);
-    r.wall_s = j.value("wall_s", 0.0);
+    r.ate_all_evaluated = j.at("ate_all_evaluated").get<bool>();
+    r.ate_all_rmse_m = j.at("ate_all_rmse_m").get<double>();
+    r.map_source = j.at("map_source").get<std::string>();
+    r.reinit = j.at("reinit").get<std::string>();
+    r.stats = StatsFromJson(j.at("stats"));
+    r.realtime_factor = j.at("realtime_factor").get<double>();
+    r.wall_s = j.at("wall_s").get<double>();
     *out = std::move(r);
   } catch (const nlohmann::json::exception& e) {
     return Status::Error(std::string("result.json: ") + e.what());
@@ -247,23 +166,30 @@ Status RunResult::FromJson(const nlohmann::json& j, RunResult* out) {
 }
 
 Status JudgeRun(const std::string& run_dir, const Trajectory& gt, const TrajectoryEvalOptions& eval,
-                double failed_lost_fraction, RunResult* r) {
-  const std::string frames_csv = run_dir + "/frames.csv";
-  std::error_code ec;
-  if (fs::exists(frames_csv, ec)) EVTRACK_RETURN_IF_ERROR(ReadFrameStats(frames_csv, &r->stats));
-  const std::string run_json = run_dir + "/run.json";
-  if (fs::exists(run_json, ec)) {
+                double failed_lost_fraction, StudyRun* r) {
+  std::vector<FrameRecord> frames;
+  EVTRACK_RETURN_IF_ERROR(ReadFrameStats(run_dir + "/frames.csv", &r->stats, &frames));
+  {
+    const std::string run_json = run_dir + "/run.json";
     std::string text;
     EVTRACK_RETURN_IF_ERROR(ReadTextFile(run_json, &text));
-    nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) return Status::Error(run_json + ": not a JSON object");
-    if (j.contains("realtime_factor") && j["realtime_factor"].is_number())
-      r->realtime_factor = j["realtime_factor"].get<double>();
-    // run.json is the tracker's own count; prefer it when frames.csv is absent.
-    if (r->stats.frames == 0 && j.contains("frames") && j["frames"].is_number_integer())
-      r->stats.frames = j["frames"].get<int64_t>();
-    if (j.contains("lost_frames") && j["lost_frames"].is_number_integer())
-      r->stats.lost_frames = std::max(r->stats.lost_frames, j["lost_frames"].get<int64_t>());
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    if (j.is_discarded()) return Status::Error(run_json + ": not valid JSON");
+    RunSummary summary;
+    EVTRACK_RETURN_IF_ERROR(RunSummary::FromJson(j, run_json, &summary));
+    if (summary.frames != r->stats.frames || summary.lost_frames != r->stats.lost_frames)
+      return Status::Error(run_json + ": frames / lost_frames (" + std::to_string(summary.frames) + " / " +
+                           std::to_string(summary.lost_frames) + ") disagree with frames.csv (" +
+                           std::to_string(r->stats.frames) + " / " + std::to_string(r->stats.lost_frames) +
+                           ")");
+    r->realtime_factor = summary.realtime_factor;
+    r->map_source = summary.map_source;
+    r->reinit = summary.reinit;
+  }
+  {
+    TrajectoryErrors all;
+    r->ate_all_evaluated = EvaluateTrajectory(gt, ReportedTrajectory(frames), eval, &all).ok();
+    r->ate_all_rmse_m = r->ate_all_evaluated ? all.ate_rmse_m : 0.0;
   }
   Trajectory est;
   const std::string traj_path = run_dir + "/trajectory.txt";

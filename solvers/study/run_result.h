@@ -15,8 +15,10 @@
 #include <vector>
 
 #include "core/eval/trajectory_error.h"
+#include "core/files.h"
 #include "core/status.h"
 #include "core/trajectory.h"
+#include "solvers/frame_record.h"
 
 namespace evtrack {
 
@@ -54,10 +56,12 @@ struct FrameStats {
   Accumulator iterations;
 };
 
-// Parses frames.csv; errors name the file and the line.
-Status ReadFrameStats(const std::string& path, FrameStats* out);
+// Parses frames.csv (solvers/frame_record.h's schema: a missing column is
+// an error naming it); errors name the file and the line. *frames (may be
+// null) receives the records.
+Status ReadFrameStats(const std::string& path, FrameStats* out, std::vector<FrameRecord>* frames = nullptr);
 
-struct RunResult {
+struct StudyRun {
   // identity
   std::string sequence, variant, column;
   bool has_lambda = false;
@@ -71,24 +75,26 @@ struct RunResult {
   bool failed = false;      // lost > failed_lost_fraction of frames, or evaluation impossible
   std::string failure;      // why
   bool evaluated = false;   // ATE figures valid
-  TrajectoryErrors errors;  // (matches / per-pose vectors are not stored)
+  TrajectoryErrors errors;  // tracked frames (trajectory.txt); matches / per-pose vectors are not stored
+  // ATE over every recorded frame's reported pose (frames.csv; the held pose
+  // when lost), same alignment: a trial that drifts after a loss shows here.
+  bool ate_all_evaluated = false;
+  double ate_all_rmse_m = 0;
+  std::string map_source, reinit;  // from run.json: how the run got its map and recovered
   FrameStats stats;
-  double realtime_factor = 0;  // from run.json (0 if absent)
+  double realtime_factor = 0;  // from run.json
   double wall_s = 0;           // the run's wall-clock time
 
   nlohmann::json ToJson() const;
-  static Status FromJson(const nlohmann::json& j, RunResult* out);
+  static Status FromJson(const nlohmann::json& j, StudyRun* out);
 };
 
-// Judges a finished tracker output folder: reads frames.csv (+ run.json),
+// Judges a finished tracker output folder: reads frames.csv and run.json
+// (both required, solvers/run_summary.h's schema),
 // evaluates trajectory.txt against gt, decides failed, writes
 // trajectory_aligned.txt (the estimate under the ATE alignment) into the
 // folder. The identity fields of *result must be set by the caller.
 Status JudgeRun(const std::string& run_dir, const Trajectory& gt, const TrajectoryEvalOptions& eval,
-                double failed_lost_fraction, RunResult* result);
-
-// Writes `text` to `path` via a temporary file + rename (atomic on POSIX).
-Status WriteFileAtomic(const std::string& path, const std::string& text);
-Status ReadTextFile(const std::string& path, std::string* text);
+                double failed_lost_fraction, StudyRun* result);
 
 }  // namespace evtrack

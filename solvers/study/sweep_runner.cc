@@ -129,7 +129,7 @@ Status StartAttempt(const SweepConfig& c, const SweepRunOptions& o, const SweepJ
   return Status::Ok();
 }
 
-void FillIdentity(const SweepConfig& c, const SweepJob& j, RunResult* r) {
+void FillIdentity(const SweepConfig& c, const SweepJob& j, StudyRun* r) {
   r->sequence = j.sequence;
   r->variant = j.variant;
   r->column = j.column;
@@ -157,7 +157,7 @@ void FillIdentity(const SweepConfig& c, const SweepJob& j, RunResult* r) {
 // After the process ended: judge, write result.json, rename into place.
 // Returns false (with *error) if the run is an error rather than a result.
 bool FinishAttempt(const SweepConfig& c, const SweepRunOptions& o, const Attempt& a, int exit_code,
-                   const Trajectory& gt, RunResult* result, std::string* error) {
+                   const Trajectory& gt, StudyRun* result, std::string* error) {
   std::error_code ec;
   const std::string log = (a.tmp / "log.txt").string();
   auto fail = [&](const std::string& why) {
@@ -174,7 +174,7 @@ bool FinishAttempt(const SweepConfig& c, const SweepRunOptions& o, const Attempt
   };
   if (exit_code < 0) return fail("not evaluated");
   if (exit_code != 0) return fail("tracker exited with code " + std::to_string(exit_code));
-  RunResult r;
+  StudyRun r;
   FillIdentity(c, a.job, &r);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - a.start).count();
   const Status s = JudgeRun(a.tmp.string(), gt, c.eval, c.failed_lost_fraction, &r);
@@ -189,7 +189,7 @@ bool FinishAttempt(const SweepConfig& c, const SweepRunOptions& o, const Attempt
   return true;
 }
 
-std::string DescribeResult(const RunResult& r) {
+std::string DescribeResult(const StudyRun& r) {
   char buf[256];
   if (r.evaluated && !r.failed) {
     std::snprintf(buf, sizeof(buf), "ATE %.2f cm, %lld frames, %.1f s", 100 * r.errors.ate_rmse_m,
@@ -254,14 +254,14 @@ std::vector<std::string> TrackCommand(const SweepConfig& c, const SweepRunOption
   return argv;
 }
 
-bool IsJobDone(const std::string& out_dir, const SweepJob& job, RunResult* result) {
+bool IsJobDone(const std::string& out_dir, const SweepJob& job, StudyRun* result) {
   const fs::path p = fs::path(out_dir) / job.rel_dir / "result.json";
   std::string text;
   if (!ReadTextFile(p.string(), &text).ok()) return false;
   const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded()) return false;
-  RunResult r;
-  if (!RunResult::FromJson(j, &r).ok() || r.key != job.key) return false;
+  StudyRun r;
+  if (!StudyRun::FromJson(j, &r).ok() || r.key != job.key) return false;
   if (result) *result = r;
   return true;
 }
@@ -367,7 +367,7 @@ Status RunSweep(const SweepConfig& c, const SweepRunOptions& o, SweepSummary* su
     ++done;
     const Trajectory* gt = nullptr;
     const Status gs = code == 0 ? GroundTruthFor(c, o, a.job, &gts, &gt) : Status::Ok();
-    RunResult r;
+    StudyRun r;
     std::string error;
     if (!gs.ok()) {
       FinishAttempt(c, o, a, -1, Trajectory(), &r, &error);
@@ -395,7 +395,7 @@ Status RunSweep(const SweepConfig& c, const SweepRunOptions& o, SweepSummary* su
   return Status::Ok();
 }
 
-Status RunSingleJob(const SweepConfig& c, const SweepRunOptions& o, size_t job_index, RunResult* result) {
+Status RunSingleJob(const SweepConfig& c, const SweepRunOptions& o, size_t job_index, StudyRun* result) {
   std::string why;
   if (!o.Check(&why)) return Status::Error(why);
   const std::vector<SweepJob> jobs = ExpandJobs(c);
@@ -417,17 +417,17 @@ Status RunSingleJob(const SweepConfig& c, const SweepRunOptions& o, size_t job_i
   return Status::Ok();
 }
 
-Status CollectResults(const SweepConfig& c, const std::string& out_dir, std::vector<RunResult>* results,
+Status CollectResults(const SweepConfig& c, const std::string& out_dir, std::vector<StudyRun>* results,
                       size_t* missing) {
   return CollectResults(ExpandJobs(c), out_dir, results, missing);
 }
 
 Status CollectResults(const std::vector<SweepJob>& jobs, const std::string& out_dir,
-                      std::vector<RunResult>* results, size_t* missing) {
+                      std::vector<StudyRun>* results, size_t* missing) {
   results->clear();
   *missing = 0;
   for (const SweepJob& j : jobs) {
-    RunResult r;
+    StudyRun r;
     if (IsJobDone(out_dir, j, &r)) {
       results->push_back(r);
     } else {

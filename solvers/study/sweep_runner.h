@@ -71,7 +71,7 @@ std::vector<std::string> TrackCommand(const SweepConfig& config, const SweepRunO
                                       const SweepJob& job, const std::string& run_dir);
 
 // True if OUT/<job.rel_dir>/result.json exists with job.key.
-bool IsJobDone(const std::string& out_dir, const SweepJob& job, RunResult* result = nullptr);
+bool IsJobDone(const std::string& out_dir, const SweepJob& job, StudyRun* result = nullptr);
 
 // Runs every job not yet done. Returns an error only for problems of the
 // sweep itself (bad output folder, full disk, ground truth unreadable);
@@ -80,14 +80,14 @@ Status RunSweep(const SweepConfig& config, const SweepRunOptions& options, Sweep
 
 // Runs one job in this process's child (for job lists / Slurm arrays).
 Status RunSingleJob(const SweepConfig& config, const SweepRunOptions& options, size_t job_index,
-                    RunResult* result);
+                    StudyRun* result);
 
 // Results of every finished job (in job order); *missing = jobs without one.
-Status CollectResults(const SweepConfig& config, const std::string& out_dir, std::vector<RunResult>* results,
+Status CollectResults(const SweepConfig& config, const std::string& out_dir, std::vector<StudyRun>* results,
                       size_t* missing);
 // The same over a given job list (e.g. SweepSummary::jobs).
 Status CollectResults(const std::vector<SweepJob>& jobs, const std::string& out_dir,
-                      std::vector<RunResult>* results, size_t* missing);
+                      std::vector<StudyRun>* results, size_t* missing);
 
 // Writes OUT/jobs.txt (one shell command per job: `parallel -j N < jobs.txt`)
 // and OUT/slurm.sh (an sbatch array script). `sweep_command` is the prefix of

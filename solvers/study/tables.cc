@@ -64,6 +64,32 @@ std::optional<double> AteCell::Mean() const {
   return s / static_cast<double>(ate_cm.size());
 }
 
+std::optional<double> AteCell::MeanAll() const {
+  if (ate_all_cm.empty()) return std::nullopt;
+  double s = 0;
+  for (double v : ate_all_cm) s += v;
+  return s / static_cast<double>(ate_all_cm.size());
+}
+
+// How the runs got their map and recovered from a loss, in words.
+static std::string DescribeRunKind(const std::vector<StudyRun>& results) {
+  std::map<std::string, int> kinds;
+  for (const StudyRun& r : results) {
+    std::string k;
+    if (r.map_source == "gt")
+      k = "ground-truth map (`--map gt`)";
+    else
+      k = "closed loop (`--map " + r.map_source + "`)";
+    k += r.reinit == "gt"
+             ? ", restart from the ground-truth pose after a loss (tracking only)"
+             : ", the last pose held after a loss (`--reinit map`, no ground truth after the first pose)";
+    ++kinds[k];
+  }
+  std::string s;
+  for (const auto& kv : kinds) s += (s.empty() ? "" : "; ") + kv.first;
+  return s.empty() ? "no finished runs" : s;
+}
+
 double AteCell::Std() const {
   if (ate_cm.size() < 2) return 0;
   const double m = *Mean();
@@ -92,7 +118,7 @@ std::vector<bool> TwoLowestMask(const std::vector<std::optional<double>>& values
   return mask;
 }
 
-SweepTables BuildTables(const SweepConfig& config, const std::vector<RunResult>& results) {
+SweepTables BuildTables(const SweepConfig& config, const std::vector<StudyRun>& results) {
   SweepTables t;
   // Rows and columns in the sweep's order (a collected subset keeps it).
   for (const SweepSequence& s : config.sequences) t.rows.push_back(s.name);
@@ -115,12 +141,13 @@ SweepTables BuildTables(const SweepConfig& config, const std::vector<RunResult>&
   std::vector<Accumulator> rtf(t.columns.size());
   std::vector<std::vector<double>> lost_sum(t.rows.size(), std::vector<double>(t.columns.size(), 0.0));
   std::vector<std::vector<double>> rpe_sum = lost_sum, rot_sum = lost_sum;
-  for (const RunResult& r : results) {
+  for (const StudyRun& r : results) {
     if (!ri.count(r.sequence) || !ci.count(r.column)) continue;
     const size_t i = ri[r.sequence], j = ci[r.column];
     AteCell& c = t.cells[i][j];
     ++c.finished;
     lost_sum[i][j] += static_cast<double>(r.stats.lost_frames);
+    if (r.ate_all_evaluated) c.ate_all_cm.push_back(100.0 * r.ate_all_rmse_m);
     if (r.failed || !r.evaluated) {
       ++c.failed;
     } else {
@@ -150,6 +177,7 @@ SweepTables BuildTables(const SweepConfig& config, const std::vector<RunResult>&
       }
     }
 
+  t.run_kind = DescribeRunKind(results);
   // table_ate.md
   {
     std::ostringstream md;
@@ -160,7 +188,9 @@ SweepTables BuildTables(const SweepConfig& config, const std::vector<RunResult>&
        << " trial(s). The two lowest per row in bold.\n"
        << "\"(k failed)\": trials that lost more than "
        << FormatNumberLabel(100 * config.failed_lost_fraction)
-       << "% of their frames (or gave no evaluable trajectory): counted, not averaged.\n\n";
+       << "% of their frames (or gave no evaluable trajectory): counted, not averaged.\n"
+       << "Runs: " << t.run_kind << ".\n\n"
+       << "## ATE over the tracked frames (trajectory.txt)\n\n";
     std::vector<std::string> head = {"Sequence"};
     head.insert(head.end(), t.columns.begin(), t.columns.end());
     md << MdRow(head) << MdRule(head.size());
@@ -172,14 +202,32 @@ SweepTables BuildTables(const SweepConfig& config, const std::vector<RunResult>&
       for (size_t j = 0; j < t.columns.size(); ++j) row.push_back(CellText(t.cells[i][j], bold[j]));
       md << MdRow(row);
     }
+    // The same cells over every recorded frame (the held pose when lost) and the lost frames.
+    md << "\n## ATE over all recorded frames (frames.csv, the held pose when lost) [cm]\n\n"
+       << "Mean over every finished trial, failed ones included: a trial that drifts after a loss shows "
+          "here.\n\n"
+       << MdRow(head) << MdRule(head.size());
+    for (size_t i = 0; i < t.rows.size(); ++i) {
+      std::vector<std::string> row = {t.rows[i]};
+      for (const AteCell& c : t.cells[i]) {
+        const std::optional<double> m = c.MeanAll();
+        row.push_back(m ? Fmt("%.1f", *m) : "-");
+      }
+      md << MdRow(row);
+    }
+    md << "\n## Lost frames (mean per trial)\n\n" << MdRow(head) << MdRule(head.size());
+    for (size_t i = 0; i < t.rows.size(); ++i) {
+      std::vector<std::string> row = {t.rows[i]};
+      for (const AteCell& c : t.cells[i]) row.push_back(c.finished ? Fmt("%.1f", c.lost_frames_mean) : "-");
+      md << MdRow(row);
+    }
     t.ate_md = md.str();
   }
   // table_ate.csv
   {
     std::ostringstream csv;
     csv << "sequence,column,trials,finished,failed_trials,ate_mean_cm,ate_std_cm,ate_median_cm,lost_frames_"
-           "mean,"
-           "rpe_trans_mean_cm,rot_rmse_mean_deg\n";
+           "mean,rpe_trans_mean_cm,rot_rmse_mean_deg,ate_all_mean_cm\n";
     for (size_t i = 0; i < t.rows.size(); ++i)
       for (size_t j = 0; j < t.columns.size(); ++j) {
         const AteCell& c = t.cells[i][j];
@@ -188,7 +236,7 @@ SweepTables BuildTables(const SweepConfig& config, const std::vector<RunResult>&
             << ',' << c.failed << ',' << (m ? Fmt("%.4f", *m) : "") << ',' << (m ? Fmt("%.4f", c.Std()) : "")
             << ',' << (m ? Fmt("%.4f", c.Median()) : "") << ',' << Fmt("%.2f", c.lost_frames_mean) << ','
             << (m ? Fmt("%.4f", c.rpe_trans_cm_mean) : "") << ',' << (m ? Fmt("%.4f", c.rot_deg_mean) : "")
-            << '\n';
+            << ',' << (c.MeanAll() ? Fmt("%.4f", *c.MeanAll()) : "") << '\n';
       }
     t.ate_csv = csv.str();
   }

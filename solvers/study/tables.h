@@ -30,12 +30,14 @@ struct AteCell {
   int trials = 0;    // expected
   int finished = 0;  // with a result
   int failed = 0;
-  std::vector<double> ate_cm;  // non-failed trials
+  std::vector<double> ate_cm;      // non-failed trials, tracked frames (trajectory.txt)
+  std::vector<double> ate_all_cm;  // every finished trial with an evaluable frames.csv: all recorded frames
   double lost_frames_mean = 0;
   double rpe_trans_cm_mean = 0, rot_deg_mean = 0;
   std::optional<double> Mean() const;
-  double Std() const;     // sample std (0 for < 2)
-  double Median() const;  // 0 if none
+  std::optional<double> MeanAll() const;  // of ate_all_cm
+  double Std() const;                     // sample std (0 for < 2)
+  double Median() const;                  // 0 if none
 };
 
 struct SweepTables {
@@ -43,12 +45,13 @@ struct SweepTables {
   std::vector<std::string> columns;                 // columns in job order
   std::vector<std::vector<AteCell>> cells;          // [row][column]
   std::string ate_md, ate_csv, lambda_md, time_md;  // lambda_md empty without a lambda axis
+  std::string run_kind;  // "ground-truth map (--map gt), restarts from ground truth after a loss", ...
 };
 
 // Two-lowest mask over a row (nullopt = no value, never bold).
 std::vector<bool> TwoLowestMask(const std::vector<std::optional<double>>& values);
 
-SweepTables BuildTables(const SweepConfig& config, const std::vector<RunResult>& results);
+SweepTables BuildTables(const SweepConfig& config, const std::vector<StudyRun>& results);
 
 // Writes table_ate.md/.csv, table_time.md and (if any) table_lambda.md into out_dir.
 Status WriteTables(const SweepTables& tables, const std::string& out_dir);

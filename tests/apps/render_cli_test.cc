@@ -92,7 +92,7 @@ TEST(AppsRender, BadInputIsAClearErrorWithNonZeroExit) {
   std::ofstream(d + "/bad.yaml") << "decay_s: 0.03\nblur: 5\n";
   r = Evtrack(std::string("render ") + kSeq + " --t 0.1 --out " + d + " --config " + d + "/bad.yaml");
   EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr(d + "/bad.yaml: key 'blur' is not a known key"));
+  EXPECT_THAT(r.out, HasSubstr(d + "/bad.yaml: key 'blur': is not a known key"));
   r = Evtrack("render --sequence /nonexistent/seq --t 0.1 --out " + d);
   EXPECT_EQ(r.code, 1);
 }

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "solvers/frame_record.h"
+
 namespace evtrack {
 namespace {
 
@@ -97,23 +99,20 @@ TEST(TrackCli, SameSeedGivesTheSameTrajectoryByteForByte) {
   const std::string ta = Slurp(a + "/trajectory.txt");
   EXPECT_GT(ta.size(), 1000u);
   EXPECT_EQ(ta, Slurp(b + "/trajectory.txt"));
-  // frames.csv is identical apart from the timing columns.
-  auto strip = [](const std::string& csv) {
-    std::stringstream in(csv), out;
-    std::string line;
-    while (std::getline(in, line)) {
-      std::stringstream ls(line);
-      std::string cell;
-      int col = 0;
-      while (std::getline(ls, cell, ',')) {
-        if (col < 13 || col > 16) out << cell << ',';
-        ++col;
-      }
-      out << '\n';
+  // frames.csv is identical apart from the timing columns (read by name).
+  auto untimed = [](const std::string& path) {
+    std::vector<FrameRecord> f;
+    EXPECT_TRUE(ReadFramesCsv(path, &f).ok());
+    std::ostringstream out;
+    for (FrameRecord& r : f) {
+      r.ts_build_ms = r.em_build_ms = r.degeneracy_ms = r.solve_ms = r.map_ms = 0;
+      WriteFrameCsvRow(r, out);
     }
     return out.str();
   };
-  EXPECT_EQ(strip(Slurp(a + "/frames.csv")), strip(Slurp(b + "/frames.csv")));
+  const std::string fa = untimed(a + "/frames.csv");
+  EXPECT_GT(fa.size(), 1000u);
+  EXPECT_EQ(fa, untimed(b + "/frames.csv"));
 }
 
 TEST(TrackCli, LostFramesAreRecordedNotWrittenAndTrackingResumesAtTheNextMapRefresh) {
@@ -135,18 +134,14 @@ TEST(TrackCli, LostFramesAreRecordedNotWrittenAndTrackingResumesAtTheNextMapRefr
   const nlohmann::json j = nlohmann::json::parse(Slurp(out + "/o/run.json"));
   const int frames = j["frames"], lost = j["lost_frames"], tracked = j["tracked_frames"];
   EXPECT_EQ(lost + tracked, frames);
-  std::ifstream csv(out + "/o/frames.csv");
-  std::getline(csv, line);
+  std::vector<FrameRecord> recs;
+  ASSERT_TRUE(ReadFramesCsv(out + "/o/frames.csv", &recs).ok());
   int jumps = 0, waiting = 0, unmoved = 0;
-  while (std::getline(csv, line)) {
-    if (line.find("implausible jump") != std::string::npos) ++jumps;
-    if (line.find("waiting for a map refresh") != std::string::npos) ++waiting;
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
-    ASSERT_GE(f.size(), 19u) << line;
-    if (f[18] == "0") {  // tracked: must be a solve that did not move
-      EXPECT_EQ(f[7], f[8]) << "a tracked frame moved the pose: " << line;
+  for (const FrameRecord& f : recs) {
+    if (f.lost_reason.find("implausible jump") != std::string::npos) ++jumps;
+    if (f.lost_reason == "waiting for a map refresh") ++waiting;
+    if (!f.lost) {  // tracked: must be a solve that did not move
+      EXPECT_EQ(f.cost_initial, f.cost_final) << "a tracked frame moved the pose at " << f.t_ns;
       ++unmoved;
     }
   }

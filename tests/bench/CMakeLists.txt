@@ -4,7 +4,7 @@ foreach(src ${bench_srcs})
   get_filename_component(name ${src} NAME_WE)
   string(REGEX REPLACE "_bench$" "" name ${name})
   add_executable(bench_${name} ${src})
-  target_link_libraries(bench_${name} PRIVATE evtrack::solvers evtrack::costs evtrack::representations
-                        evtrack::core benchmark::benchmark)
+  target_link_libraries(bench_${name} PRIVATE evtrack::study evtrack::solvers evtrack::costs
+                        evtrack::representations evtrack::io evtrack::sim evtrack::core benchmark::benchmark)
   target_compile_options(bench_${name} PRIVATE ${EVTRACK_WARNINGS})
 endforeach()

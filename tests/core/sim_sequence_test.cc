@@ -13,6 +13,7 @@
 
 #include "core/io/builtin.h"
 #include "core/io/evtrack_format.h"
+#include "core/io/sim_folder.h"
 #include "core/sim/simulator.h"
 #include "core/time.h"
 

@@ -68,7 +68,7 @@ struct DemoOptions {
   std::vector<double> values;
   bool Check(std::string* why) const {
     if (decay_s <= 0) {
-      *why = "key 'decay_s' must be > 0";
+      *why = "key 'decay_s': must be > 0";
       return false;
     }
     return true;

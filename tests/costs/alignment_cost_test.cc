@@ -271,9 +271,10 @@ TEST(AlignmentCost, BlocksWithPerPointLossEqualOneBlockPerPoint) {
   }
 }
 
-// The inlined sampler equals TrackingImage::Sample (Ceres' interpolator)
-// everywhere, including the clamped border band.
-TEST(AlignmentCost, InlinedSamplerEqualsTrackingImageSample) {
+// The one sampler (TrackingImage::Sample, inlined Catmull-Rom) equals Ceres'
+// BiCubicInterpolator on the same grid everywhere, including the clamped
+// border band, with and without derivatives.
+TEST(AlignmentCost, SamplerEqualsCeresBiCubicInterpolator) {
   const PinholeCamera cam = testing::SimuCamera();
   const auto image = testing::MakeBlobImage(cam, 25, 13);
   std::mt19937 rng(5);
@@ -282,9 +283,9 @@ TEST(AlignmentCost, InlinedSamplerEqualsTrackingImageSample) {
     const double x = i < 200 ? (i % 2 ? cam.width - 1.0 - 0.01 * i : 0.01 * i) : ux(rng);
     const double y = i < 200 ? 0.013 * i : uy(rng);
     double v0, gx0, gy0, v1, gx1, gy1, v2;
-    image->Sample(x, y, &v0, &gx0, &gy0);
-    internal::SampleImage(*image, x, y, &v1, &gx1, &gy1);
-    internal::SampleImage(*image, x, y, &v2, nullptr, nullptr);
+    image->SampleCeres(x, y, &v0, &gx0, &gy0);
+    image->Sample(x, y, &v1, &gx1, &gy1);
+    image->Sample(x, y, &v2, nullptr, nullptr);
     ASSERT_NEAR(v0, v1, 1e-10 * std::abs(v0)) << x << " " << y;
     ASSERT_EQ(v1, v2);
     ASSERT_NEAR(gx0, gx1, 1e-9 * (1 + std::abs(gx0))) << x << " " << y;

@@ -49,11 +49,11 @@ TEST(RepresentationFactory, CreatesByNameWithDefaultsOrYaml) {
 TEST(RepresentationFactory, ErrorsNameFileAndKey) {
   EXPECT_THAT(ErrorOf("ts", "decay: 0.03\n"), HasSubstr("configs/x.yaml: key 'decay'"));
   EXPECT_THAT(ErrorOf("ts", "decay_s: fast\n"), HasSubstr("configs/x.yaml: key 'decay_s'"));
-  EXPECT_THAT(ErrorOf("ts", "decay_s: -1\n"), HasSubstr("key 'decay_s' must be"));
+  EXPECT_THAT(ErrorOf("ts", "decay_s: -1\n"), HasSubstr("key 'decay_s': must be"));
   EXPECT_THAT(ErrorOf("ts", "blur_kernel: 4\n"), HasSubstr("key 'blur_kernel'"));
   EXPECT_THAT(ErrorOf("ts", "polarity: up\n"), HasSubstr("key 'polarity'"));
   EXPECT_THAT(ErrorOf("em", "num_events: 0\n"), HasSubstr("key 'num_events'"));
-  EXPECT_THAT(ErrorOf("em", "decay_s: 0.03\n"), HasSubstr("key 'decay_s' is not a known key"));
+  EXPECT_THAT(ErrorOf("em", "decay_s: 0.03\n"), HasSubstr("key 'decay_s': is not a known key"));
   EXPECT_THAT(ErrorOf("sobel", ""), HasSubstr("unknown representation 'sobel' (known: em, ts"));
   // Nested maps report the full key.
   YamlReader top = YamlReader::FromString("representation:\n  em:\n    num_events: -3\n", "t.yaml");

@@ -6,7 +6,6 @@
 #include <random>
 
 #include "costs/alignment_cost.h"
-#include "solvers/fast_sample.h"
 #include "tests/solvers/synthetic_scene.h"
 
 namespace evtrack {
@@ -107,29 +106,6 @@ TEST(Degeneracy, OptionsAndModes) {
   EXPECT_TRUE(ParseLambdaMode("esvo", &m));
   EXPECT_EQ(m, LambdaMode::kEsvo);
   EXPECT_FALSE(ParseLambdaMode("ESVO2", &m));
-}
-
-}  // namespace
-}  // namespace evtrack
-
-namespace evtrack {
-namespace {
-
-TEST(FastSample, EqualsTheCeresInterpolatorEverywhere) {
-  const PinholeCamera cam = test_scene::Rig().rectified;
-  const auto img = test_scene::RenderNegative(cam, test_scene::TexturedPoints(cam, 9), SE3(), 1.5);
-  std::mt19937_64 rng(1);
-  std::uniform_real_distribution<double> ux(-0.5, cam.width - 0.5), uy(-0.5, cam.height - 0.5);
-  for (int i = 0; i < 20000; ++i) {
-    const double x = i < 4 ? (i % 2 ? 0.2 : cam.width - 1.3) : ux(rng),
-                 y = i < 4 ? (i < 2 ? 0.7 : cam.height - 1.9) : uy(rng);
-    double v0, dx0, dy0, v1, dx1, dy1;
-    img->Sample(x, y, &v0, &dx0, &dy0);
-    internal::FastSample(*img, x, y, &v1, &dx1, &dy1);
-    ASSERT_NEAR(v1, v0, 1e-9) << x << " " << y;
-    ASSERT_NEAR(dx1, dx0, 1e-9) << x << " " << y;
-    ASSERT_NEAR(dy1, dy0, 1e-9) << x << " " << y;
-  }
 }
 
 }  // namespace

@@ -152,7 +152,7 @@ TEST(StudySweep, TinySweepRunsEndToEndWithTablesAndBoldMarks) {
   EXPECT_EQ(s.errors, 0u);
   EXPECT_EQ(CountLines(f.calls), 8);
 
-  std::vector<RunResult> results;
+  std::vector<StudyRun> results;
   size_t missing = 1;
   ASSERT_TRUE(CollectResults(c, o.out_dir, &results, &missing).ok());
   EXPECT_EQ(missing, 0u);
@@ -215,7 +215,7 @@ TEST(StudySweep, ResumingRerunsNothingFinishedAndIgnoresHalfRuns) {
   fs::create_directories(o.out_dir + "/runs/seqA/B/trial_0.tmp.424242");
   WriteText(o.out_dir + "/runs/seqA/B/trial_0.tmp.424242/trajectory.txt", "100.0 1 2");
   fs::remove_all(o.out_dir + "/runs/seqA/B/trial_0");
-  std::vector<RunResult> results;
+  std::vector<StudyRun> results;
   size_t missing = 0;
   ASSERT_TRUE(CollectResults(c, o.out_dir, &results, &missing).ok());
   EXPECT_EQ(missing, 2u);
@@ -250,7 +250,7 @@ TEST(StudySweep, ProcessFailuresAreReportedKeptAsideAndRetried) {
   EXPECT_THAT(s.error_messages[0], HasSubstr("failing on purpose"));
   EXPECT_TRUE(fs::exists(o.out_dir + "/failed/seqA/Boom/trial_0/log.txt"));
   EXPECT_FALSE(fs::exists(o.out_dir + "/runs/seqA/Boom/trial_0"));
-  std::vector<RunResult> results;
+  std::vector<StudyRun> results;
   size_t missing = 0;
   ASSERT_TRUE(CollectResults(c, o.out_dir, &results, &missing).ok());
   EXPECT_EQ(missing, 2u);
@@ -274,7 +274,7 @@ TEST(StudySweep, LambdaTableCountsBestScores) {
   SweepSummary s;
   ASSERT_TRUE(RunSweep(c, o, &s).ok());
   ASSERT_EQ(s.ran, 6u);
-  std::vector<RunResult> results;
+  std::vector<StudyRun> results;
   size_t missing = 0;
   ASSERT_TRUE(CollectResults(c, o.out_dir, &results, &missing).ok());
   EXPECT_TRUE(results[0].lambda_known);
@@ -302,7 +302,7 @@ TEST(StudySweep, EmitsJobListAndSlurmArrayAndRunsSingleJobs) {
   EXPECT_THAT(slurm, HasSubstr("#SBATCH --array=0-3"));
   EXPECT_THAT(slurm, HasSubstr("--job \"${SLURM_ARRAY_TASK_ID}\""));
   // What a job-list line does: one job, atomically, skipped when done.
-  RunResult r;
+  StudyRun r;
   ASSERT_TRUE(RunSingleJob(c, o, 3, &r).ok());
   EXPECT_EQ(r.column, "B");
   EXPECT_EQ(r.trial, 1);
@@ -310,7 +310,7 @@ TEST(StudySweep, EmitsJobListAndSlurmArrayAndRunsSingleJobs) {
   ASSERT_TRUE(RunSingleJob(c, o, 3, &r).ok());
   EXPECT_EQ(CountLines(f.calls), 1);
   EXPECT_FALSE(RunSingleJob(c, o, 4, &r).ok());
-  std::vector<RunResult> results;
+  std::vector<StudyRun> results;
   size_t missing = 0;
   ASSERT_TRUE(CollectResults(c, o.out_dir, &results, &missing).ok());
   EXPECT_EQ(results.size(), 1u);
@@ -330,18 +330,44 @@ TEST(StudyTables, TwoLowestMaskSharesTies) {
 
 TEST(StudyFrames, FrameCsvErrorsNameFileAndLine) {
   const std::string d = FreshDir("frames");
-  WriteText(d + "/frames.csv", "t,iterations,solve_ms,lost\n1.0,3,2.5,0\n1.01,x,2.5,0\n");
+  auto write = [&](const std::vector<FrameRecord>& rows, const std::string& tail) {
+    std::ostringstream s;
+    WriteFrameCsvHeader(s);
+    for (const FrameRecord& r : rows) WriteFrameCsvRow(r, s);
+    WriteText(d + "/frames.csv", s.str() + tail);
+  };
+  FrameRecord a, b;
+  a.iterations = 3;
+  a.solve_ms = 2.5;
+  b.iterations = 5;
+  b.solve_ms = 3.5;
+  b.lost = true;
+  // A third line whose 'iterations' cell is not a number.
+  std::ostringstream bad;
+  WriteFrameCsvRow(a, bad);
+  std::string line = bad.str();
+  const size_t col =
+      std::find(FrameCsvColumns().begin(), FrameCsvColumns().end(), "iterations") - FrameCsvColumns().begin();
+  size_t pos = 0;
+  for (size_t i = 0; i < col; ++i) pos = line.find(',', pos) + 1;
+  line.replace(pos, line.find(',', pos) - pos, "x");
+  write({a}, line);
   FrameStats s;
   const Status st = ReadFrameStats(d + "/frames.csv", &s);
   ASSERT_FALSE(st.ok());
   EXPECT_THAT(st.message(), HasSubstr("frames.csv:3"));
   EXPECT_THAT(st.message(), HasSubstr("'iterations'"));
-  WriteText(d + "/frames.csv", "t,iterations,solve_ms,lost\n1.0,3,2.5,0\n1.01,5,3.5,1\n");
+  write({a, b}, "");
   ASSERT_TRUE(ReadFrameStats(d + "/frames.csv", &s).ok());
   EXPECT_EQ(s.frames, 2);
   EXPECT_EQ(s.lost_frames, 1);
   EXPECT_NEAR(s.iterations.Mean(), 4.0, 1e-12);
   EXPECT_NEAR(s.solve_ms.Std(), std::sqrt(0.5), 1e-12);
+  // A frames.csv without a schema column is an error naming it, not a 0.
+  WriteText(d + "/frames.csv", "t,iterations,solve_ms,lost\n1.0,3,2.5,0\n");
+  const Status missing = ReadFrameStats(d + "/frames.csv", &s);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_THAT(missing.message(), HasSubstr("column 'representation' is missing"));
 }
 
 }  // namespace

@@ -67,13 +67,14 @@ lost=$(awk '/^lost_every:/ {print $2}' "$cfg")
 mkdir -p "$out"
 awk -v n="$noise" -v s="$seed" '!/^#/ && NF == 8 { k++; d = (k % 2 ? 1 : -1) * n * s;
   printf "%s %.9f %s %s %s %s %s %s\n", $1, $2 + d, $3, $4, $5, $6, $7, $8 }' "$seq" > "$out/trajectory.txt"
-echo "t,representation,lambda_mode,lambda,lambda_canonical,lambda_esvo,iterations,cost_initial,cost_final,points_map,points_sampled,points_valid,points_inlier,ts_build_ms,em_build_ms,degeneracy_ms,solve_ms,termination,lost,lost_reason" > "$out/frames.csv"
+echo "t,representation,lambda_mode,lambda,lambda_canonical,lambda_esvo,iterations,cost_initial,cost_final,points_map,points_sampled,points_valid,points_inlier,ts_build_ms,em_build_ms,degeneracy_ms,solve_ms,map_updated,map_ms,termination,lost,lost_reason,stamp,tx,ty,tz,qx,qy,qz,qw" > "$out/frames.csv"
 awk -v L="$lost" '!/^#/ && NF == 8 { k++; l = (L > 0 && k % L == 0) ? 1 : 0; rep = (k % 4 == 0) ? "em" : "ts";
-  printf "%s,%s,esvo,%d,1,%d,3,10,5,100,90,80,70,%s,%s,0.5,2,CONVERGENCE,%d,\n", $1, rep, 20 + (k % 40), 20 + (k % 40),
-  (rep == "ts" ? "4" : "0"), (rep == "em" ? "0.25" : "0"), l }' "$seq" >> "$out/frames.csv"
+  printf "%s,%s,esvo,%d,1,%d,3,10,5,100,90,80,70,%s,%s,0.5,2,0,0,CONVERGENCE,%d,,%s,%s,%s,%s,%s,%s,%s,%s\n", $1, rep,
+  20 + (k % 40), 20 + (k % 40), (rep == "ts" ? "4" : "0"), (rep == "em" ? "0.25" : "0"), l, $1, $2, $3, $4, $5, $6,
+  $7, $8 }' "$seq" >> "$out/frames.csv"
 frames=$(($(wc -l < "$out/frames.csv") - 1))
-lostn=$(awk -F, 'NR > 1 && $19 == 1 {n++} END {print n + 0}' "$out/frames.csv")
-echo "{\"frames\": $frames, \"lost_frames\": $lostn, \"realtime_factor\": 2.5, \"tracker_ms_mean\": 2.0, \"iterations_mean\": 3, \"seed\": $seed}" > "$out/run.json"
+lostn=$(awk -F, 'NR > 1 && $21 == 1 {n++} END {print n + 0}' "$out/frames.csv")
+echo "{\"map_source\": \"gt\", \"reinit\": \"gt\", \"frames\": $frames, \"tracked_frames\": $((frames - lostn)), \"lost_frames\": $lostn, \"em_frames\": 0, \"map_updates\": 1, \"map_updates_kept\": 0, \"events_left\": 0, \"events_right\": 0, \"tracker_ms_mean\": 2.0, \"iterations_mean\": 3, \"ts_build_ms_mean\": 0, \"em_build_ms_mean\": 0, \"degeneracy_ms_mean\": 0, \"map_ms_mean\": 0, \"frame_ms_mean\": 2.0, \"processed_s\": 1.0, \"wall_s\": 0.4, \"realtime_factor\": 2.5, \"seed\": $seed}" > "$out/run.json"
 if [ -n "$snap" ]; then printf '\211\120\116\107\015\012\032\012\000\000\000\015\111\110\104\122\000\000\000\001\000\000\000\001\010\006\000\000\000\037\025\304\211\000\000\000\012\111\104\101\124\170\234\143\000\001\000\000\005\000\001\015\012\055\264\000\000\000\000\111\105\116\104\256\102\140\202' > "$out/snapshot_ts_$snap.png"; fi
 exit 0
 )SH";

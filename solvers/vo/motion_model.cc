@@ -1,0 +1,59 @@
+#include "solvers/vo/motion_model.h"
+
+#include "core/registry.h"
+#include "core/status.h"
+
+namespace evtrack {
+
+namespace {
+
+class NoMotionModel : public MotionModel {
+ public:
+  std::string name() const override { return "none"; }
+  SE3 Predict(const PoseHistory& h, const SE3& current, int64_t) const override {
+    return h.empty() ? current : h.poses.back().second;
+  }
+};
+
+class ConstantVelocityModel : public MotionModel {
+ public:
+  std::string name() const override { return "constant_velocity"; }
+  SE3 Predict(const PoseHistory& h, const SE3& current, int64_t t_ns) const override {
+    if (h.poses.size() < 2) return h.empty() ? current : h.poses.back().second;
+    const auto& [t1, T1] = h.poses[h.poses.size() - 1];
+    const auto& [t0, T0] = h.poses[h.poses.size() - 2];
+    const SE3 delta = T0.inverse() * T1;  // body-frame motion over (t0, t1]
+    if (t1 - t0 <= 0 || t_ns - t1 == t1 - t0) return T1 * delta;
+    const double s = static_cast<double>(t_ns - t1) / static_cast<double>(t1 - t0);
+    return T1 * SE3::Exp(s * delta.Log());
+  }
+};
+
+using Registry = NamedRegistry<MotionModelFactory>;
+
+// The one list of built-in motion models.
+void RegisterBuiltinMotionModels(Registry* r) {
+  r->Register("none", [] { return std::make_unique<NoMotionModel>(); });
+  r->Register("constant_velocity", [] { return std::make_unique<ConstantVelocityModel>(); });
+}
+
+Registry& GetRegistry() {
+  static Registry r("motion model", RegisterBuiltinMotionModels);
+  return r;
+}
+
+}  // namespace
+
+void RegisterMotionModel(const std::string& name, MotionModelFactory factory) {
+  GetRegistry().Register(name, std::move(factory));
+}
+
+std::unique_ptr<MotionModel> CreateMotionModel(const std::string& name) {
+  const MotionModelFactory* f = GetRegistry().Find(name);
+  if (!f) throw Error(GetRegistry().UnknownMessage(name));
+  return (*f)();
+}
+
+std::vector<std::string> MotionModelNames() { return GetRegistry().Names(); }
+
+}  // namespace evtrack

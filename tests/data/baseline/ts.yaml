@@ -1,0 +1,48 @@
+# Tracker variant 'ts' (always the time surface). Every key is listed; see solvers/tracker_config.h.
+name: ts
+policy:
+  name: ts              # ts | em | tsem
+  lambda_mode: esvo     # lambda reported (and thresholded) in ESVO's units
+representations:
+  ts:
+    decay_s: 0.03       # paper / ESVO: 30 ms
+    blur_kernel: 5      # 5x5 Gaussian on the negative image
+    blur_sigma: 0.0     # from the kernel size (binomial 1 4 6 4 1)
+    polarity: both
+    median_filter: 0
+  em:
+    num_events: 4000      # N latest left events
+    blur_kernel: 5
+    blur_sigma: 0.0
+    polarity: both
+    stamp: frame        # pose stamped at the frame time
+    trigger: rate       # built at the tracking rate
+tracker:
+  parameterization: cayley    # se3 | so3xr3 | euler | cayley (ESVO's)
+  loss: huber                 # none | huber | cauchy | tukey | softl1 | arctan
+  loss_scale: 50.0            # intensity units (ESVO: Huber 50)
+  max_points: 2000            # M
+  max_iterations: 10          # K
+  points_per_block: 50
+  autodiff: false
+  linear_solver: dense_normal_cholesky   # | dense_qr
+  function_tolerance: 1.0e-3
+  parameter_tolerance: 1.0e-6
+  initial_trust_region_radius: 1.0e4
+  min_valid_points: 100
+  min_inlier_fraction: 0.05
+  inlier_residual: 200.0
+  max_jump_m: 0.1
+  max_jump_deg: 10.0
+  motion_model: constant_velocity   # none (last pose, as ESVO) | constant_velocity
+degeneracy:
+  esvo_batch_size: 300
+pipeline:
+  tracking_rate_hz: 100
+gt_map:
+  event_window_s: 0.02
+  rate_hz: 20
+  min_points: 500
+  min_depth_m: 0.05
+  max_depth_m: 1000.0
+  max_depth_offset_s: 0.03
