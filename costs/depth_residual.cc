@@ -5,7 +5,6 @@
 
 #include <cmath>
 
-#include "costs/alignment_cost_internal.h"
 
 namespace evtrack {
 
@@ -92,10 +91,8 @@ bool DepthResidual::Raw(double rho, double* r, double* dr_drho) const {
   for (int dy = -hy; dy <= hy; ++dy) {
     for (int dx = -hx; dx <= hx; ++dx, ++i) {
       double a, ax, ay, b, bx, by;
-      internal::SampleImage(left_, x1.x() + dx, x1.y() + dy, &a, dr_drho ? &ax : nullptr,
-                            dr_drho ? &ay : nullptr);
-      internal::SampleImage(right_, x2.x() + dx, x2.y() + dy, &b, dr_drho ? &bx : nullptr,
-                            dr_drho ? &by : nullptr);
+      left_.Sample(x1.x() + dx, x1.y() + dy, &a, dr_drho ? &ax : nullptr, dr_drho ? &ay : nullptr);
+      right_.Sample(x2.x() + dx, x2.y() + dy, &b, dr_drho ? &bx : nullptr, dr_drho ? &by : nullptr);
       r[i] = a - b;
       if (dr_drho) dr_drho[i] = ax * dx1.x() + ay * dx1.y() - bx * dx2.x() - by * dx2.y();
     }
