@@ -198,6 +198,10 @@ class Aedat4EventSource : public EventSource {
       const uint16_t* x = pending_.x().data();
       const uint16_t* y = pending_.y().data();
       for (size_t i = n0; i < pending_.size(); ++i) {
+        if (t[i] >= last_t_ && x[i] < width_ && y[i] < height_) {
+          last_t_ = t[i];
+          continue;
+        }
         const std::string where =
             file_.path_ + ": packet at byte " + std::to_string(at) + ", event " + std::to_string(i - n0);
         if (t[i] < last_t_) {
@@ -379,8 +383,14 @@ Status DecodeAedat4EventPacket(const uint8_t* d, size_t size, const std::string&
   if (n > (t.size - first) / 16)
     return Status::Error(where + ": " + std::to_string(n) + " events at byte " + std::to_string(first) +
                          " run past the end of the " + std::to_string(t.size) + "-byte packet");
-  const size_t n0 = out->size();
-  out->Reserve(n0 + n);
+  // Decoded into a structure of arrays, then appended at once.
+  thread_local std::vector<uint16_t> xs, ys;
+  thread_local std::vector<int64_t> ts_ns;
+  thread_local std::vector<uint8_t> ps;
+  xs.resize(n);
+  ys.resize(n);
+  ts_ns.resize(n);
+  ps.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
     const uint8_t* e = d + first + 16 * static_cast<size_t>(i);
     int64_t ts;
@@ -388,14 +398,22 @@ Status DecodeAedat4EventPacket(const uint8_t* d, size_t size, const std::string&
     std::memcpy(&ts, e, 8);
     std::memcpy(&x, e + 8, 2);
     std::memcpy(&y, e + 10, 2);
-    if (x < 0 || y < 0 || ts < -9200000000000000LL || ts > 9200000000000000LL) {
-      out->Truncate(n0);
+    if (x < 0 || y < 0 || ts < -9200000000000000LL || ts > 9200000000000000LL)
       return Status::Error(where + ": event " + std::to_string(i) + " at byte " +
                            std::to_string(first + 16 * size_t{i}) + ": x " + std::to_string(x) + ", y " +
                            std::to_string(y) + ", t " + std::to_string(ts) + " us is out of range");
-    }
-    out->Append(static_cast<uint16_t>(x), static_cast<uint16_t>(y), ts * 1000, e[12] ? 1 : 0);
+    xs[i] = static_cast<uint16_t>(x);
+    ys[i] = static_cast<uint16_t>(y);
+    ts_ns[i] = ts * 1000;
+    ps[i] = e[12] ? 1 : 0;
   }
+  EventView v;
+  v.x = xs.data();
+  v.y = ys.data();
+  v.t_ns = ts_ns.data();
+  v.polarity = ps.data();
+  v.size = n;
+  out->Append(v);
   return Status::Ok();
 }
 
@@ -527,6 +545,115 @@ Status OpenAedat4Sequence(const std::string& path, const DatasetConfig& config,
   }
   *out = std::move(seq);
   return Status::Ok();
+}
+
+namespace {
+void Put16(std::vector<uint8_t>* o, uint16_t v) {
+  o->insert(o->end(), reinterpret_cast<uint8_t*>(&v), reinterpret_cast<uint8_t*>(&v) + 2);
+}
+void Put32(std::vector<uint8_t>* o, uint32_t v) {
+  o->insert(o->end(), reinterpret_cast<uint8_t*>(&v), reinterpret_cast<uint8_t*>(&v) + 4);
+}
+void Put64(std::vector<uint8_t>* o, uint64_t v) {
+  o->insert(o->end(), reinterpret_cast<uint8_t*>(&v), reinterpret_cast<uint8_t*>(&v) + 8);
+}
+}  // namespace
+
+void EncodeAedat4EventPacket(const EventView& ev, std::vector<uint8_t>* o) {
+  // [size][root 16]["EVTS"][vtable: 6, 8, 4; pad][table: soffset 8, uoffset 8][pad][count][events]
+  const size_t body = 32 + 16 * ev.size;
+  Put32(o, static_cast<uint32_t>(body));
+  Put32(o, 16);
+  o->insert(o->end(), {'E', 'V', 'T', 'S'});
+  Put16(o, 6);
+  Put16(o, 8);
+  Put16(o, 4);
+  Put16(o, 0);
+  Put32(o, 8);
+  Put32(o, 8);
+  Put32(o, 0);
+  Put32(o, static_cast<uint32_t>(ev.size));
+  for (size_t i = 0; i < ev.size; ++i) {
+    Put64(o, static_cast<uint64_t>(ev.t_ns[i] / 1000));
+    Put16(o, ev.x[i]);
+    Put16(o, ev.y[i]);
+    Put32(o, ev.polarity[i] ? 1u : 0u);
+  }
+}
+
+Status WriteAedat4Events(const std::string& path, int compression, const EventStream& left,
+                         const EventStream* right, int width, int height, size_t per_packet) {
+  if (compression != 0 && compression != 1 && compression != 3)
+    return Status::Error("aedat4 writer: compression must be 0, 1 or 3");
+  std::string xml = "<dv version=\"2.0\"><node name=\"outInfo\" path=\"/mainloop/Recorder/outInfo/\">";
+  for (int s = 0; s < (right ? 2 : 1); ++s) {
+    const std::string id = std::to_string(s), p = "/mainloop/Recorder/outInfo/" + id + "/";
+    xml += "<node name=\"" + id + "\" path=\"" + p +
+           "\"><attr key=\"originalOutputName\" type=\"string\">events" + (s ? "_right" : "") +
+           "</attr><attr key=\"typeIdentifier\" type=\"string\">EVTS</attr><node name=\"info\" path=\"" + p +
+           "info/\"><attr key=\"sizeX\" type=\"int\">" + std::to_string(width) +
+           "</attr><attr key=\"sizeY\" type=\"int\">" + std::to_string(height) + "</attr></node></node>";
+  }
+  xml += "</node></dv>";
+  std::vector<uint8_t> io;
+  Put32(&io, 16);
+  Put16(&io, 10);
+  Put16(&io, 20);
+  Put16(&io, 4);
+  Put16(&io, 8);
+  Put16(&io, 16);
+  Put16(&io, 0);
+  Put32(&io, 12);
+  Put32(&io, static_cast<uint32_t>(compression));
+  Put64(&io, static_cast<uint64_t>(int64_t{-1}));
+  Put32(&io, 4);
+  Put32(&io, static_cast<uint32_t>(xml.size()));
+  io.insert(io.end(), xml.begin(), xml.end());
+  io.push_back(0);
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) return Status::Error(path + ": cannot open for writing");
+  std::vector<uint8_t> out(kMagic, kMagic + kMagicSize);
+  Put32(&out, static_cast<uint32_t>(io.size()));
+  out.insert(out.end(), io.begin(), io.end());
+  std::vector<uint8_t> plain, packed;
+  const EventStream* cams[2] = {&left, right};
+  size_t at[2] = {0, 0};
+  bool ok = true;
+  while (ok) {
+    // The camera whose next packet starts first.
+    int s = -1;
+    for (int k = 0; k < 2; ++k)
+      if (cams[k] && at[k] < cams[k]->size() && (s < 0 || cams[k]->t_ns()[at[k]] < cams[s]->t_ns()[at[s]]))
+        s = k;
+    if (s < 0) break;
+    const size_t end = std::min(cams[s]->size(), at[s] + per_packet);
+    plain.clear();
+    EncodeAedat4EventPacket(cams[s]->SliceIndex(at[s], end), &plain);
+    at[s] = end;
+    if (compression == 0) {
+      packed = plain;
+    } else if (compression == 1) {
+      packed.resize(LZ4F_compressFrameBound(plain.size(), nullptr));
+      const size_t n = LZ4F_compressFrame(packed.data(), packed.size(), plain.data(), plain.size(), nullptr);
+      ok = !LZ4F_isError(n);
+      packed.resize(ok ? n : 0);
+    } else {
+      packed.resize(ZSTD_compressBound(plain.size()));
+      const size_t n = ZSTD_compress(packed.data(), packed.size(), plain.data(), plain.size(), 3);
+      ok = !ZSTD_isError(n);
+      packed.resize(ok ? n : 0);
+    }
+    Put32(&out, static_cast<uint32_t>(s));
+    Put32(&out, static_cast<uint32_t>(packed.size()));
+    out.insert(out.end(), packed.begin(), packed.end());
+    if (out.size() > (8u << 20)) {
+      ok = ok && std::fwrite(out.data(), 1, out.size(), f) == out.size();
+      out.clear();
+    }
+  }
+  ok = ok && std::fwrite(out.data(), 1, out.size(), f) == out.size();
+  ok = std::fclose(f) == 0 && ok;
+  return ok ? Status::Ok() : Status::Error(path + ": write failed");
 }
 
 void RegisterAedat4Format() {

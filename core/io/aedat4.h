@@ -65,6 +65,14 @@ Status DecodeAedat4EventPacket(const uint8_t* data, size_t size, const std::stri
 Status DecompressAedat4(int compression, const uint8_t* data, size_t size, const std::string& where,
                         std::vector<uint8_t>* out);
 
+// Writers (fixtures, benchmarks): a size-prefixed EventPacket FlatBuffer, and
+// a file with one EVTS stream per camera (ids 0 and 1, width x height),
+// `per_packet` events per packet, packets interleaved in time, compressed
+// with `compression` (0 none, 1 LZ4 frame, 3 zstd).
+void EncodeAedat4EventPacket(const EventView& events, std::vector<uint8_t>* out);
+Status WriteAedat4Events(const std::string& path, int compression, const EventStream& left,
+                         const EventStream* right, int width, int height, size_t per_packet);
+
 Status OpenAedat4Sequence(const std::string& path, const DatasetConfig& config,
                           std::unique_ptr<Sequence>* out);
 void RegisterAedat4Format();

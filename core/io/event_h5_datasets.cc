@@ -7,15 +7,14 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/h5_events.h"
+#include "core/io/h5_filters.h"
 #include "core/io/mvsec.h"
 #include "core/io/path_util.h"
 #include "core/io/tum.h"
 
 namespace evtrack {
 
-namespace {
-
-H5EventLayout M3edLayout(CameraSide side) {
+H5EventLayout M3edEventLayout(CameraSide side) {
   const std::string p = side == CameraSide::kLeft ? "prophesee/left/" : "prophesee/right/";
   H5EventLayout l;
   l.x = p + "x";
@@ -26,6 +25,8 @@ H5EventLayout M3edLayout(CameraSide side) {
   l.t_offset = "";
   return l;
 }
+
+namespace {
 
 class EventH5Sequence : public Sequence {
  public:
@@ -296,8 +297,8 @@ Status OpenM3edSequence(const std::string& path, const DatasetConfig& config,
   seq->format_ = "m3ed";
   seq->path_ = path;
   seq->name_ = path::Base(path);
-  seq->layout_[0] = M3edLayout(CameraSide::kLeft);
-  seq->layout_[1] = M3edLayout(CameraSide::kRight);
+  seq->layout_[0] = M3edEventLayout(CameraSide::kLeft);
+  seq->layout_[1] = M3edEventLayout(CameraSide::kRight);
   if (H5FileHasDataset(path, "prophesee/right/x")) seq->right_path_ = path;
   bool calibrated = false;
   EVTRACK_RETURN_IF_ERROR(CalibrationFromConfig(config, &seq->rig_, &calibrated));
@@ -309,6 +310,58 @@ Status OpenM3edSequence(const std::string& path, const DatasetConfig& config,
   }
   EVTRACK_RETURN_IF_ERROR(Finish(seq.get(), config, calibrated, 1280, 720));
   *out = std::move(seq);
+  return Status::Ok();
+}
+
+namespace {
+Status WriteColumn(hid_t file, const std::string& path, const std::string& name, hid_t file_type,
+                   hid_t mem_type, const void* data, hsize_t n, bool lzf) {
+  h5::Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  H5Pset_obj_track_times(dcpl.get(), false);
+  const hsize_t chunk = std::max<hsize_t>(1, std::min<hsize_t>(n, 16384));
+  H5Pset_chunk(dcpl.get(), 1, &chunk);
+  const unsigned cd[3] = {4, 0, static_cast<unsigned>(chunk * H5Tget_size(file_type))};
+  if (lzf && H5Pset_filter(dcpl.get(), kH5FilterLzf, H5Z_FLAG_OPTIONAL, 3, cd) < 0)
+    return Status::Error(path + ": cannot set the LZF filter on '" + name + "'");
+  const hsize_t dims = n;
+  h5::Handle space(H5Screate_simple(1, &dims, nullptr), H5Sclose);
+  h5::Handle ds(H5Dcreate2(file, name.c_str(), file_type, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
+                H5Dclose);
+  if (!ds.valid() || (n > 0 && H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
+    return Status::Error(path + ": cannot write dataset '" + name + "'");
+  return Status::Ok();
+}
+}  // namespace
+
+Status WriteLayoutH5Events(const std::string& path, const std::vector<H5LayoutCamera>& cameras, bool lzf) {
+  if (lzf && !RegisterLzfFilter()) return Status::Error(path + ": the LZF filter is not available");
+  h5::Handle file;
+  EVTRACK_RETURN_IF_ERROR(h5::CreateFile(path, &file));
+  for (const H5LayoutCamera& c : cameras) {
+    const EventStream& e = *c.events;
+    const hsize_t n = e.size();
+    std::vector<int64_t> t_us(n);
+    for (size_t i = 0; i < n; ++i) t_us[i] = e.t_ns()[i] / 1000;
+    const H5EventLayout& l = c.layout;
+    EVTRACK_RETURN_IF_ERROR(
+        WriteColumn(file.get(), path, l.x, H5T_STD_U16LE, H5T_NATIVE_UINT16, e.x().data(), n, lzf));
+    EVTRACK_RETURN_IF_ERROR(
+        WriteColumn(file.get(), path, l.y, H5T_STD_U16LE, H5T_NATIVE_UINT16, e.y().data(), n, lzf));
+    EVTRACK_RETURN_IF_ERROR(
+        WriteColumn(file.get(), path, l.t, H5T_STD_I64LE, H5T_NATIVE_INT64, t_us.data(), n, lzf));
+    EVTRACK_RETURN_IF_ERROR(
+        WriteColumn(file.get(), path, l.p, H5T_STD_U8LE, H5T_NATIVE_UINT8, e.polarity().data(), n, lzf));
+    if (!l.ms_to_idx.empty()) {
+      std::vector<uint64_t> ms;
+      for (size_t i = 0; i < n; ++i)
+        while (static_cast<int64_t>(ms.size()) * 1000 <= t_us[i]) ms.push_back(i);
+      ms.push_back(n);
+      EVTRACK_RETURN_IF_ERROR(WriteColumn(file.get(), path, l.ms_to_idx, H5T_STD_U64LE, H5T_NATIVE_UINT64,
+                                          ms.data(), ms.size(), false));
+    }
+  }
   return Status::Ok();
 }
 

@@ -26,8 +26,10 @@
 // and m3ed.yaml hold the defaults.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/io/dataset_config.h"
+#include "core/io/h5_events.h"
 #include "core/io/sequence.h"
 
 namespace evtrack {
@@ -42,6 +44,18 @@ Status ReadM3edCalibration(const std::string& path, StereoRig* rig);
 Status OpenTumvieSequence(const std::string& path, const DatasetConfig& config,
                           std::unique_ptr<Sequence>* out);
 Status OpenM3edSequence(const std::string& path, const DatasetConfig& config, std::unique_ptr<Sequence>* out);
+// Writes events in other layouts (fixtures, benchmarks): for each camera its
+// layout's x, y (u16), t (i64 microseconds: t_ns / 1000), p (u8) datasets,
+// chunks of 16384, LZF-compressed if lzf, and layout.ms_to_idx (index of the
+// first event with t >= 1000 k us) unless empty. Truncates the file.
+struct H5LayoutCamera {
+  H5EventLayout layout;
+  const EventStream* events = nullptr;
+};
+Status WriteLayoutH5Events(const std::string& path, const std::vector<H5LayoutCamera>& cameras, bool lzf);
+// M3ED's layout of one side (ms index and t_offset unused).
+H5EventLayout M3edEventLayout(CameraSide side);
+
 // Registers "tumvie" and "m3ed" (before DSEC: TUM-VIE files also have events/x).
 void RegisterEventH5DatasetFormats();
 

@@ -275,5 +275,33 @@ TEST(Aedat4, DamagedFilesNameFileAndOffset) {
   EXPECT_FALSE(ReadAedat4Header(path, &h).ok());
 }
 
+TEST(Aedat4, WriterMatchesTheHandWrittenPacketAndReadsBack) {
+  const std::vector<Ev> ev = {{1000, 5, 6, true}, {1002, 345, 259, false}, {1002, 0, 0, true}};
+  EventStream s;
+  for (const Ev& e : ev)
+    s.Append(static_cast<uint16_t>(e.x), static_cast<uint16_t>(e.y), e.t_us * 1000, e.on);
+  std::vector<uint8_t> bytes;
+  EncodeAedat4EventPacket(s.All(), &bytes);
+  EXPECT_EQ(bytes, EventPacket(ev));
+  const Recording r = MakeRecording();
+  EventStream left, right;
+  for (const Ev& e : r.left)
+    left.Append(static_cast<uint16_t>(e.x), static_cast<uint16_t>(e.y), e.t_us * 1000, e.on);
+  for (const Ev& e : r.right)
+    right.Append(static_cast<uint16_t>(e.x), static_cast<uint16_t>(e.y), e.t_us * 1000, e.on);
+  const std::string path = std::string(::testing::TempDir()) + "/evtrack_writer.aedat4";
+  ASSERT_TRUE(WriteAedat4Events(path, 3, left, &right, 346, 260, 128).ok());
+  std::unique_ptr<Sequence> seq;
+  ASSERT_TRUE(OpenSequence(path, SequenceOpenOptions(), &seq).ok());
+  ASSERT_TRUE(seq->has_right());
+  std::unique_ptr<EventSource> src;
+  ASSERT_TRUE(seq->OpenEvents(CameraSide::kRight, &src).ok());
+  EventStream got;
+  ASSERT_TRUE(src->ReadUntil(INT64_MAX, &got).ok());
+  ASSERT_EQ(got.size(), right.size());
+  EXPECT_EQ(got.t_ns(), right.t_ns());
+  EXPECT_EQ(got.x(), right.x());
+}
+
 }  // namespace
 }  // namespace evtrack

@@ -295,5 +295,30 @@ TEST(EventH5Configs, TumvieAndM3edConfigsLoad) {
   }
 }
 
+TEST(M3ed, LayoutWriterRoundTrip) {
+  EventStream l, r;
+  std::mt19937 rng(9);
+  for (int i = 0; i < 30000; ++i) {
+    l.Append(static_cast<uint16_t>(rng() % 1280), static_cast<uint16_t>(rng() % 720), 1000LL * (5 + i / 3),
+             rng() & 1);
+    r.Append(static_cast<uint16_t>(rng() % 1280), static_cast<uint16_t>(rng() % 720), 1000LL * (7 + i / 2),
+             rng() & 1);
+  }
+  const std::string path = Dir("m3ed_writer") + "/seq_data.h5";
+  ASSERT_TRUE(
+      WriteLayoutH5Events(
+          path, {{M3edEventLayout(CameraSide::kLeft), &l}, {M3edEventLayout(CameraSide::kRight), &r}}, true)
+          .ok());
+  std::unique_ptr<Sequence> seq;
+  ASSERT_TRUE(OpenSequence(path, SequenceOpenOptions(), &seq).ok());
+  EXPECT_EQ(seq->format(), "m3ed");
+  std::unique_ptr<EventSource> src;
+  ASSERT_TRUE(seq->OpenEvents(CameraSide::kRight, &src).ok());
+  EventStream got;
+  ASSERT_TRUE(src->ReadUntil(INT64_MAX, &got).ok());
+  EXPECT_EQ(got.t_ns(), r.t_ns());
+  EXPECT_EQ(got.y(), r.y());
+}
+
 }  // namespace
 }  // namespace evtrack

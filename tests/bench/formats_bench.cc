@@ -1,10 +1,12 @@
-// Reading Prophesee RAW files: the whole path a tracker uses
-// (PropheseeRawReader: file chunks -> EVT decoder -> EventSource::ReadUntil
-// slices of 10 ms), and the decoder alone on bytes in memory. The events
-// (4 M, a moving edge: runs of 1..12 neighbouring pixels of one row at one
-// microsecond, ~20 M events/s of sensor time, 1280 x 720) are encoded once per
-// format with the project's encoders and written to the temp folder.
-//   bin/bench_raw --benchmark_filter=BM_ReadRawFile
+// Reading the recording formats: the whole path a tracker uses (file ->
+// decoder -> EventSource::ReadUntil slices of 10 ms) for Prophesee RAW
+// (EVT 3.0 / 2.0 / 2.1), AEDAT4 (LZ4, zstd packets of 4096 events), M3ED
+// (HDF5, LZF) and TUM-VIE (HDF5, uncompressed), plus the EVT decoders alone on
+// bytes in memory. The events (4 M, a moving edge: runs of 1..12 neighbouring
+// pixels of one row at one microsecond, ~16 M events/s of sensor time,
+// 1280 x 720) are written once per format with the project's writers into the
+// temp folder.
+//   bin/bench_formats --benchmark_filter=BM_ReadRawFile
 // Reports items_per_second = events per second on one core.
 #include <benchmark/benchmark.h>
 
@@ -13,6 +15,8 @@
 #include <random>
 #include <string>
 
+#include "core/io/aedat4.h"
+#include "core/io/event_h5_datasets.h"
 #include "core/io/prophesee_evt.h"
 #include "core/io/prophesee_raw.h"
 #include "core/io/ros_msgs.h"
@@ -116,6 +120,68 @@ BENCHMARK(BM_DecodeEvtInMemory)
     ->Arg(2)
     ->ArgName("evt3_evt2_evt21")
     ->Unit(benchmark::kMillisecond);
+
+// Reads every event of `path`'s left camera through OpenSequence in 10 ms slices.
+void ReadSequence(benchmark::State& state, const std::string& path) {
+  size_t total = 0;
+  EventStream out;
+  for (auto _ : state) {
+    std::unique_ptr<Sequence> seq;
+    std::unique_ptr<EventSource> src;
+    if (!OpenSequence(path, SequenceOpenOptions(), &seq).ok() ||
+        !seq->OpenEvents(CameraSide::kLeft, &src).ok()) {
+      state.SkipWithError("open failed");
+      break;
+    }
+    for (int64_t t = seq->t_begin_ns() + 10000000; !src->Done(); t += 10000000) {
+      out.Clear();
+      if (!src->ReadUntil(t, &out).ok()) {
+        state.SkipWithError("read failed");
+        return;
+      }
+      total += out.size();
+    }
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(total));
+}
+
+std::string TmpFile(const std::string& name) {
+  const char* tmp = std::getenv("TMPDIR");
+  return std::string(tmp ? tmp : "/tmp") + "/evtrack_bench_" + name;
+}
+
+void BM_ReadAedat4(benchmark::State& state) {
+  const int compression = static_cast<int>(state.range(0));
+  const std::string path = TmpFile("c" + std::to_string(compression) + ".aedat4");
+  static bool written[4] = {false, false, false, false};
+  if (!written[compression]) {
+    if (!WriteAedat4Events(path, compression, BenchEvents(), nullptr, 1280, 720, 4096).ok()) {
+      state.SkipWithError("write failed");
+      return;
+    }
+    written[compression] = true;
+  }
+  ReadSequence(state, path);
+}
+BENCHMARK(BM_ReadAedat4)->Arg(1)->Arg(3)->ArgName("lz4_zstd")->Unit(benchmark::kMillisecond);
+
+void BM_ReadHdf5Layout(benchmark::State& state) {
+  const bool m3ed = state.range(0) == 0;
+  const std::string path = TmpFile(m3ed ? "m3ed_data.h5" : "tumvie-events_left.h5");
+  static bool written[2] = {false, false};
+  if (!written[m3ed ? 0 : 1]) {
+    H5EventLayout tumvie;  // events/{x,y,t,p}, ms_to_idx, no t_offset
+    tumvie.t_offset = "";
+    const H5LayoutCamera cam{m3ed ? M3edEventLayout(CameraSide::kLeft) : tumvie, &BenchEvents()};
+    if (!WriteLayoutH5Events(path, {cam}, m3ed).ok()) {
+      state.SkipWithError("write failed");
+      return;
+    }
+    written[m3ed ? 0 : 1] = true;
+  }
+  ReadSequence(state, path);
+}
+BENCHMARK(BM_ReadHdf5Layout)->Arg(0)->Arg(1)->ArgName("m3ed_lzf_tumvie")->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace evtrack
