@@ -10,26 +10,32 @@ namespace evtrack {
 
 double StudentTScale2(const double* r, int n, double nu, double scale0, double* w) {
   const double s2_init = scale0 * scale0;
+  double r2s[512];
+  std::vector<double> big;
+  double* r2 = r2s;
+  if (n > 512) {
+    big.resize(n);
+    r2 = big.data();
+  }
+  for (int i = 0; i < n; ++i) r2[i] = r[i] * r[i];
   double s2 = s2_init;
   // Fixed point on the scale (ESVO's DepthProblem): at most 50 rounds, stops
-  // when the relative change is <= 5 %.
+  // when the relative change is <= 5 %. Zero residuals add nothing.
   for (int round = 0; round < 50; ++round) {
     double sum = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const double r2 = r[i] * r[i];
-      if (r2 != 0.0) sum += r2 * (nu + 1.0) / (nu + r2 / s2);
-    }
+    for (int i = 0; i < n; ++i) sum += r2[i] * s2 / (nu * s2 + r2[i]);
+    sum *= nu + 1.0;
     if (sum == 0.0) {
       s2 = s2_init;
       break;
     }
     const double s2_new = sum / n;
-    const bool done = std::abs(s2_new - s2) / s2 <= 0.05;
+    const bool done = std::abs(s2_new - s2) <= 0.05 * s2;
     s2 = s2_new;
     if (done) break;
   }
   if (w != nullptr)
-    for (int i = 0; i < n; ++i) w[i] = (nu + 1.0) / (nu + r[i] * r[i] / s2);
+    for (int i = 0; i < n; ++i) w[i] = (nu + 1.0) * s2 / (nu * s2 + r2[i]);
   return s2;
 }
 

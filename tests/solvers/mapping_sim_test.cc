@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -48,9 +49,13 @@ Eval Evaluate(const SemiDenseMap& map, const PinholeCamera& cam, DepthSource* de
   return ev;
 }
 
-TEST(StereoMapperSim, PlanarInverseDepthAgreesWithGroundTruthDepth) {
+// Runs the mapper at its rate over the first duration_s of
+// simu_office_planar with ground-truth poses; on_tick sees every tick.
+void RunMapper(double duration_s, const StereoMapperOptions& options,
+               const std::function<void(int64_t t_rel, const MapperTick&, const SemiDenseMap&, DepthSource*,
+                                        const PinholeCamera&)>& on_tick) {
   SequenceOpenOptions so;
-  so.duration_s = 1.6;
+  so.duration_s = 1.6;  // one cached sequence for every test
   std::unique_ptr<Sequence> seq;
   ASSERT_TRUE(OpenSequence("simu_office_planar", so, &seq).ok());
   const StereoRig& rig = seq->rig();
@@ -61,20 +66,15 @@ TEST(StereoMapperSim, PlanarInverseDepthAgreesWithGroundTruthDepth) {
   Trajectory gt;
   for (const StampedPose& sp : seq->groundtruth()->poses())
     gt.Append(sp.t_ns, sp.T_world_cam * rig.T_rect_raw_left().inverse());
-
   std::unique_ptr<EventSource> src_l, src_r;
   ASSERT_TRUE(seq->OpenEvents(CameraSide::kLeft, &src_l).ok());
   ASSERT_TRUE(seq->OpenEvents(CameraSide::kRight, &src_r).ok());
   TimeSurface ts_l(rig, CameraSide::kLeft), ts_r(rig, CameraSide::kRight);
-  StereoMapperOptions options;
   StereoMapper mapper(options, rig);
   EventStream recent, chunk;
   SemiDenseMap map;
-  const bool verbose = std::getenv("EVTRACK_TEST_VERBOSE") != nullptr;
   const int64_t t0 = seq->t_begin_ns(), dt = SecToNs(1.0 / options.rate_hz);
-  int published_after_1s = 0;
-  Eval last;
-  for (int64_t t = t0 + dt; t <= seq->t_end_ns(); t += dt) {
+  for (int64_t t = t0 + dt; t <= std::min(seq->t_end_ns(), t0 + SecToNs(duration_s)); t += dt) {
     chunk.Clear();
     ASSERT_TRUE(src_l->ReadUntil(t + 1, &chunk).ok());
     ts_l.AddEvents(chunk.All());
@@ -94,25 +94,84 @@ TEST(StereoMapperSim, PlanarInverseDepthAgreesWithGroundTruthDepth) {
     in.poses = &gt;
     MapperTick tick;
     ASSERT_TRUE(mapper.Tick(in, &map, &tick).ok());
-    if (verbose)
-      std::printf(
-          "t=%.2f init=%d pub=%d ev=%d matched=%d refined=%d kept=%d fused=%d map=%d it=%.1f %.1f/%.1f/%.1f "
-          "ms %s\n",
-          NsToSec(t - t0), tick.initialising, tick.published, tick.events, tick.matched, tick.refined,
-          tick.kept, tick.fusions, tick.map_points, tick.iterations_mean, tick.match_ms, tick.refine_ms,
-          tick.fuse_ms, tick.message.c_str());
-    if (t - t0 >= SecToNs(1.0) && tick.published) {
-      ++published_after_1s;
-      last = Evaluate(map, rig.rectified, depth.get());
-      if (verbose)
-        std::printf("  points %d median rel err %.4f within 5%%: %.3f\n", last.points, last.median_rel_err,
-                    last.frac_within_5pct);
-      EXPECT_GE(last.points, 1500);
-      EXPECT_LE(last.median_rel_err, 0.03);
+    on_tick(t - t0, tick, map, depth.get(), rig.rectified);
+  }
+  EXPECT_TRUE(mapper.initialized());
+}
+
+TEST(StereoMapperSim, PlanarInverseDepthAgreesWithGroundTruthDepth) {
+  const bool verbose = std::getenv("EVTRACK_TEST_VERBOSE") != nullptr;
+  int published_after_1s = 0;
+  RunMapper(1.6, StereoMapperOptions(),
+            [&](int64_t t, const MapperTick& tick, const SemiDenseMap& map, DepthSource* depth,
+                const PinholeCamera& cam) {
+              if (verbose)
+                std::printf(
+                    "t=%.2f init=%d pub=%d ev=%d matched=%d refined=%d kept=%d fused=%d map=%d it=%.1f "
+                    "%.1f/%.1f/%.1f ms %s\n",
+                    NsToSec(t), tick.initialising, tick.published, tick.events, tick.matched, tick.refined,
+                    tick.kept, tick.fusions, tick.map_points, tick.iterations_mean, tick.match_ms,
+                    tick.refine_ms, tick.fuse_ms, tick.message.c_str());
+              if (t < SecToNs(1.0) || !tick.published) return;
+              ++published_after_1s;
+              const Eval e = Evaluate(map, cam, depth);
+              if (verbose)
+                std::printf("  points %d median rel err %.4f within 5%%: %.3f\n", e.points, e.median_rel_err,
+                            e.frac_within_5pct);
+              EXPECT_GE(e.points, 1500);
+              EXPECT_LE(e.median_rel_err, 0.03);
+              EXPECT_GE(e.frac_within_5pct, 0.6);
+            });
+  EXPECT_GE(published_after_1s, 8);
+}
+
+TEST(StereoMapperSim, SameMapForAnyThreadCount) {
+  std::vector<SemiDenseMap> one, two;
+  StereoMapperOptions o;
+  RunMapper(0.5, o,
+            [&](int64_t, const MapperTick&, const SemiDenseMap& m, DepthSource*, const PinholeCamera&) {
+              one.push_back(m);
+            });
+  o.num_threads = 2;
+  RunMapper(0.5, o,
+            [&](int64_t, const MapperTick&, const SemiDenseMap& m, DepthSource*, const PinholeCamera&) {
+              two.push_back(m);
+            });
+  ASSERT_EQ(one.size(), two.size());
+  ASSERT_GT(one.back().size(), 1000u);
+  for (size_t k = 0; k < one.size(); ++k) {
+    ASSERT_EQ(one[k].size(), two[k].size()) << k;
+    for (size_t i = 0; i < one[k].size(); ++i) {
+      ASSERT_EQ(one[k].points[i].p_world, two[k].points[i].p_world);
+      ASSERT_EQ(one[k].points[i].inv_depth_var, two[k].points[i].inv_depth_var);
     }
   }
-  EXPECT_GE(published_after_1s, 8);
-  EXPECT_TRUE(mapper.initialized());
+}
+
+TEST(StereoMapper, InitialisationWithoutEventsSaysWhy) {
+  const StereoRig rig = StereoRig::Rectified(346, 260, 200.0, 173.0, 130.0, 0.15);
+  StereoMapper mapper(StereoMapperOptions(), rig);
+  TrackingImage L(346, 260, std::vector<float>(346 * 260, 0.0f), {}, 0),
+      R(346, 260, std::vector<float>(346 * 260, 0.0f), {}, 0);
+  EventStream ev;
+  MapperInput in;
+  in.t_ns = 1000000;
+  in.ts_left = &L;
+  in.ts_right = &R;
+  in.recent_left = ev.All();
+  SemiDenseMap map;
+  map.points.resize(3);
+  MapperTick tick;
+  ASSERT_TRUE(mapper.Tick(in, &map, &tick).ok());
+  EXPECT_FALSE(mapper.initialized());
+  EXPECT_FALSE(tick.published);
+  EXPECT_EQ(map.size(), 3u);
+  EXPECT_NE(tick.message.find("SGBM gave 0 points < mapper.init_min_points 500"), std::string::npos)
+      << tick.message;
+  // Wrong image size: an error, not a crash.
+  TrackingImage small(10, 10, std::vector<float>(100, 0.0f), {}, 0);
+  in.ts_right = &small;
+  EXPECT_FALSE(mapper.Tick(in, &map, &tick).ok());
 }
 
 }  // namespace
