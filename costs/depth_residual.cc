@@ -5,7 +5,6 @@
 
 #include <cmath>
 
-
 namespace evtrack {
 
 double StudentTScale2(const double* r, int n, double nu, double scale0, double* w) {

@@ -5,42 +5,7 @@
 namespace evtrack {
 
 void StereoMapperOptions::Read(YamlReader& r) {
-  r.Get("rate_hz", &rate_hz);
-  r.Get("inv_depth_min", &inv_depth_min);
-  r.Get("inv_depth_max", &inv_depth_max);
-  r.Get("events_per_tick", &events_per_tick);
-  r.Get("event_window_s", &event_window_s);
-  r.Get("init_event_window_s", &init_event_window_s);
-  r.Get("init_min_points", &init_min_points);
-  r.Get("sgbm_num_disparities", &sgbm_num_disparities);
-  r.Get("sgbm_block_size", &sgbm_block_size);
-  r.Get("sgbm_uniqueness_ratio", &sgbm_uniqueness_ratio);
-  r.Get("init_inv_depth_std", &init_inv_depth_std);
-  r.Get("patch_x", &patch_x);
-  r.Get("patch_y", &patch_y);
-  r.Get("bm_min_disparity", &bm_min_disparity);
-  r.Get("bm_max_disparity", &bm_max_disparity);
-  r.Get("bm_step", &bm_step);
-  r.Get("bm_zncc_threshold", &bm_zncc_threshold);
-  r.Get("bm_max_flat_fraction", &bm_max_flat_fraction);
-  r.Get("student_t_nu", &student_t_nu);
-  r.Get("student_t_scale", &student_t_scale);
-  r.Get("student_t_stdvar", &student_t_stdvar);
-  r.Get("max_iterations", &max_iterations);
-  r.Get("std_threshold", &std_threshold);
-  r.Get("residual_threshold", &residual_threshold);
-  r.Get("fusion_strategy", &fusion_strategy);
-  r.Get("max_fusion_points", &max_fusion_points);
-  r.Get("max_fusion_frames", &max_fusion_frames);
-  r.Get("fusion_radius", &fusion_radius);
-  r.Get("age_threshold", &age_threshold);
-  r.Get("min_map_points", &min_map_points);
-  r.Get("regularization", &regularization);
-  r.Get("regularization_radius", &regularization_radius);
-  r.Get("regularization_min_neighbours", &regularization_min_neighbours);
-  r.Get("regularization_min_close_neighbours", &regularization_min_close_neighbours);
-  r.Get("pose_tolerance_s", &pose_tolerance_s);
-  r.Get("num_threads", &num_threads);
+  Fields(*this, [&r](const char* key, auto& field) { r.Get(key, &field); });
   if (r.Has("time_surface")) {
     YamlReader ts = r.Child("time_surface");
     time_surface.Read(ts);
@@ -49,43 +14,7 @@ void StereoMapperOptions::Read(YamlReader& r) {
 }
 
 YAML::Node StereoMapperOptions::ToYaml() const {
-  YAML::Node n;
-  n["rate_hz"] = rate_hz;
-  n["inv_depth_min"] = inv_depth_min;
-  n["inv_depth_max"] = inv_depth_max;
-  n["events_per_tick"] = events_per_tick;
-  n["event_window_s"] = event_window_s;
-  n["init_event_window_s"] = init_event_window_s;
-  n["init_min_points"] = init_min_points;
-  n["sgbm_num_disparities"] = sgbm_num_disparities;
-  n["sgbm_block_size"] = sgbm_block_size;
-  n["sgbm_uniqueness_ratio"] = sgbm_uniqueness_ratio;
-  n["init_inv_depth_std"] = init_inv_depth_std;
-  n["patch_x"] = patch_x;
-  n["patch_y"] = patch_y;
-  n["bm_min_disparity"] = bm_min_disparity;
-  n["bm_max_disparity"] = bm_max_disparity;
-  n["bm_step"] = bm_step;
-  n["bm_zncc_threshold"] = bm_zncc_threshold;
-  n["bm_max_flat_fraction"] = bm_max_flat_fraction;
-  n["student_t_nu"] = student_t_nu;
-  n["student_t_scale"] = student_t_scale;
-  n["student_t_stdvar"] = student_t_stdvar;
-  n["max_iterations"] = max_iterations;
-  n["std_threshold"] = std_threshold;
-  n["residual_threshold"] = residual_threshold;
-  n["fusion_strategy"] = fusion_strategy;
-  n["max_fusion_points"] = max_fusion_points;
-  n["max_fusion_frames"] = max_fusion_frames;
-  n["fusion_radius"] = fusion_radius;
-  n["age_threshold"] = age_threshold;
-  n["min_map_points"] = min_map_points;
-  n["regularization"] = regularization;
-  n["regularization_radius"] = regularization_radius;
-  n["regularization_min_neighbours"] = regularization_min_neighbours;
-  n["regularization_min_close_neighbours"] = regularization_min_close_neighbours;
-  n["pose_tolerance_s"] = pose_tolerance_s;
-  n["num_threads"] = num_threads;
+  YAML::Node n = FieldsToYaml(*this);
   YAML::Node ts;
   ts["decay_s"] = time_surface.decay_s;
   ts["blur_kernel"] = time_surface.blur_kernel;
@@ -101,8 +30,8 @@ namespace {
 template <typename T>
 bool Fail(std::string* why, const std::string& key, const std::string& rule, T value) {
   std::ostringstream os;
-  os << "mapper." << key << " must be " << rule << ", got " << value;
-  *why = os.str();
+  os << "must be " << rule << ", got " << value;
+  *why = KeyError(std::string("mapper.") + key, os.str());
   return false;
 }
 
@@ -162,7 +91,7 @@ bool StereoMapperOptions::Check(std::string* why) const {
   if (num_threads < 1 || num_threads > 64) return Fail(why, "num_threads", "in [1, 64]", num_threads);
   std::string ts_why;
   if (!time_surface.Check(&ts_why)) {
-    *why = "mapper.time_surface: " + ts_why;
+    *why = KeyError("mapper.time_surface", ts_why);
     return false;
   }
   return true;

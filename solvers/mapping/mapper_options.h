@@ -91,8 +91,48 @@ struct StereoMapperOptions {
   // Threads for per-event matching and refinement (results do not depend on it).
   int num_threads = 1;
 
+  template <class Self, class V>
+  static void Fields(Self& s, V&& v) {
+    v("rate_hz", s.rate_hz);
+    v("inv_depth_min", s.inv_depth_min);
+    v("inv_depth_max", s.inv_depth_max);
+    v("events_per_tick", s.events_per_tick);
+    v("event_window_s", s.event_window_s);
+    v("init_event_window_s", s.init_event_window_s);
+    v("init_min_points", s.init_min_points);
+    v("sgbm_num_disparities", s.sgbm_num_disparities);
+    v("sgbm_block_size", s.sgbm_block_size);
+    v("sgbm_uniqueness_ratio", s.sgbm_uniqueness_ratio);
+    v("init_inv_depth_std", s.init_inv_depth_std);
+    v("patch_x", s.patch_x);
+    v("patch_y", s.patch_y);
+    v("bm_min_disparity", s.bm_min_disparity);
+    v("bm_max_disparity", s.bm_max_disparity);
+    v("bm_step", s.bm_step);
+    v("bm_zncc_threshold", s.bm_zncc_threshold);
+    v("bm_max_flat_fraction", s.bm_max_flat_fraction);
+    v("student_t_nu", s.student_t_nu);
+    v("student_t_scale", s.student_t_scale);
+    v("student_t_stdvar", s.student_t_stdvar);
+    v("max_iterations", s.max_iterations);
+    v("std_threshold", s.std_threshold);
+    v("residual_threshold", s.residual_threshold);
+    v("fusion_strategy", s.fusion_strategy);
+    v("max_fusion_points", s.max_fusion_points);
+    v("max_fusion_frames", s.max_fusion_frames);
+    v("fusion_radius", s.fusion_radius);
+    v("age_threshold", s.age_threshold);
+    v("min_map_points", s.min_map_points);
+    v("regularization", s.regularization);
+    v("regularization_radius", s.regularization_radius);
+    v("regularization_min_neighbours", s.regularization_min_neighbours);
+    v("regularization_min_close_neighbours", s.regularization_min_close_neighbours);
+    v("pose_tolerance_s", s.pose_tolerance_s);
+    v("num_threads", s.num_threads);
+  }
+  // Every key above, then the time_surface block, then Finish().
   void Read(YamlReader& r);
-  bool Check(std::string* why) const;
+  bool Check(std::string* why) const;  // keys named "mapper.*"
   YAML::Node ToYaml() const;
 };
 

@@ -4,6 +4,7 @@
 #include "core/registry.h"
 #include "core/time.h"
 #include "solvers/gt_map.h"
+#include "solvers/mapping/stereo_map_source.h"
 
 namespace evtrack {
 
@@ -73,6 +74,7 @@ void RegisterBuiltinMapSources(Registry* r) {
                      [](YamlReader* o, const Sequence& seq) -> std::unique_ptr<MapSource> {
                        return std::make_unique<GtMapSource>(ReadGtMapOptions(o), seq);
                      }});
+  r->Register("stereo", StereoMapSourceRegistration());
 }
 
 Registry& GetRegistry() {

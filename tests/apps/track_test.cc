@@ -171,9 +171,10 @@ TEST(TrackCli, BadInputsFailWithAClearMessage) {
     EXPECT_THAT(r.out, HasSubstr("tracker.max_iteratons"));
   }
   {
-    const CliResult r = Track("--config " + kCfg + "ts.yaml --duration 1 --map stereo --out " + out + "/o");
+    const CliResult r =
+        Track("--config " + kCfg + "ts.yaml --duration 1 --map nosuchmap --out " + out + "/o");
     EXPECT_NE(r.code, 0);
-    EXPECT_THAT(r.out, HasSubstr("stereo"));
+    EXPECT_THAT(r.out, HasSubstr("nosuchmap"));
   }
   {
     const CliResult r =
@@ -192,6 +193,31 @@ TEST(TrackCli, BadInputsFailWithAClearMessage) {
     EXPECT_THAT(r.out, HasSubstr("nope.yaml"));
   }
   EXPECT_FALSE(fs::exists(out + "/o/run.json"));
+}
+
+// Full stereo VO from the command line: --map stereo writes the map's point
+// count and the mapping time per tick, and snapshots of the fused map.
+TEST(TrackCli, MapStereoRunsTheStereoMapper) {
+  const std::string out = Dir("stereo");
+  const CliResult r =
+      Track("--config " + kCfg + "ts.yaml --duration 1 --map stereo --snapshot-at 0.8 --json --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream js(out + "/run.json");
+  const nlohmann::json j = nlohmann::json::parse(js);
+  EXPECT_EQ(j["config"]["pipeline"]["map"], "stereo");
+  EXPECT_EQ(j["config"]["pipeline"]["reinit"], "map");
+  EXPECT_EQ(j["config"]["mapper"]["patch_x"], 15);
+  EXPECT_LT(j["ate"]["rmse_m"].get<double>(), 0.05);
+  std::ifstream csv(out + "/frames.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_THAT(header, HasSubstr("points_map"));
+  EXPECT_THAT(header, HasSubstr("map_ms"));
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_GE(rows, 80);
+  EXPECT_TRUE(fs::exists(out + "/snapshot_0.800_ts.png"));
+  EXPECT_GT(fs::file_size(out + "/snapshot_0.800_map.ply"), 10000u);
 }
 
 }  // namespace
