@@ -1,8 +1,11 @@
 #pragma once
 // StereoMapperOptions: the `mapper:` block of a tracker config (the stereo
-// mapper of `--map stereo`). Every key's default is ESVO's
-// (esvo_core/cfg/mapping/mapping_rpg.yaml and esvo_Mapping.cpp); the ESVO
-// parameter name is given beside each key.
+// mapper of `--map stereo`). Every key's default is ESVO's: the value of
+// esvo_core/cfg/mapping/mapping_rpg.yaml, or for keys that file does not set,
+// the constant or parameter default of esvo_Mapping.cpp; the ESVO parameter
+// name is given beside each key. One deliberate exception, `denoising` (off;
+// rpg: on), see there. tests/solvers/mapping_defaults_test.cc checks every
+// key against a transcription of mapping_rpg.yaml (tests/data/esvo/).
 #include <yaml-cpp/yaml.h>
 
 #include <string>
@@ -15,13 +18,20 @@ namespace evtrack {
 struct StereoMapperOptions {
   double rate_hz = 20.0;  // mapping_rate_hz
   // Inverse-depth range (1/m): invDepth_min_range, invDepth_max_range.
-  double inv_depth_min = 0.16;
+  double inv_depth_min = 0.2;
   double inv_depth_max = 2.0;
 
   // Events: the latest `events_per_tick` left events of the last
   // `event_window_s` (PROCESS_EVENT_NUM; 10 * BM_half_slice_thickness).
   int events_per_tick = 1000;
   double event_window_s = 0.01;
+  // Denoising (ESVO's Denoising, for the flicker of the rpg bags' motion
+  // capture): the tick's events are drawn as a binary image of their raw
+  // pixels, 3x3-median filtered, and only events on a set pixel of the result
+  // are matched (an event needs >= 4 of its 8 neighbours to have fired). Off
+  // by default, unlike mapping_rpg.yaml (on) and like mapping_upenn/dsec.yaml:
+  // on simulated edges one pixel wide it drops most events.
+  bool denoising = false;
   // Initialisation: SGBM kept at the latest events_per_tick left events of the
   // last init_event_window_s (2 * BM_half_slice_thickness); at least
   // init_min_points points (INIT_SGM_DP_NUM_THRESHOLD).
@@ -75,8 +85,10 @@ struct StereoMapperOptions {
   // publishes once the depth sets hold > 0.5 * maxNumFusionPoints).
   int min_map_points = 2500;
 
-  // Regularisation (DepthRegularization; ESVO: off on simulated data).
-  bool regularization = false;
+  // Regularisation (Regularization, DepthRegularization; radius and counts:
+  // RegularizationRadius, RegularizationMinNeighbours,
+  // RegularizationMinCloseNeighbours).
+  bool regularization = true;
   int regularization_radius = 5;
   int regularization_min_neighbours = 8;
   int regularization_min_close_neighbours = 8;
@@ -98,6 +110,7 @@ struct StereoMapperOptions {
     v("inv_depth_max", s.inv_depth_max);
     v("events_per_tick", s.events_per_tick);
     v("event_window_s", s.event_window_s);
+    v("denoising", s.denoising);
     v("init_event_window_s", s.init_event_window_s);
     v("init_min_points", s.init_min_points);
     v("sgbm_num_disparities", s.sgbm_num_disparities);

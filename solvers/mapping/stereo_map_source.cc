@@ -37,7 +37,8 @@ class StereoMapSource : public MapSource {
     *update = MapUpdate();
     const CpuTimer timer;
     if (in.tracking_lost && mapper_->initialized()) {
-      mapper_->Reset();  // re-initialise from the held pose
+      mapper_->Reset();  // re-initialise from the held pose, starting now
+      have_mapped_ = false;
       LOG(INFO) << "stereo mapper: tracking lost at " << FormatSec9(in.t_ns - in.seq->t_begin_ns())
                 << " s, re-initialising at the held pose";
     }
@@ -70,11 +71,13 @@ class StereoMapSource : public MapSource {
     mi.poses = tracking ? in.tracked : nullptr;
     MapperTick tick;
     EVTRACK_RETURN_IF_ERROR(mapper_->Tick(mi, map, &tick));
-    if (mapper_->initialized()) {
-      have_mapped_ = true;
-      last_map_t_ = t_m;
-    }
-    if (!tick.message.empty() && tick.initialising) LOG(INFO) << "stereo mapper: " << tick.message;
+    // A failed initialisation retries at the next mapping tick, not at the
+    // next tracking tick.
+    have_mapped_ = true;
+    last_map_t_ = t_m;
+    if (!tick.message.empty() && tick.initialising)
+      LOG(WARNING) << "stereo mapper at " << FormatSec9(t_m - (in.seq ? in.seq->t_begin_ns() : 0))
+                   << " s: " << tick.message;
     update->attempted = true;
     update->replaced = tick.published;
     update->why_kept = tick.message;

@@ -13,6 +13,7 @@
 #include "costs/depth_residual.h"
 #include "solvers/mapping/block_matching.h"
 #include "solvers/mapping/depth_refinement.h"
+#include "solvers/mapping/event_denoising.h"
 #include "solvers/mapping/sgbm_init.h"
 
 namespace evtrack {
@@ -120,7 +121,7 @@ Status StereoMapper::Initialize(const MapperInput& in, SemiDenseMap* map, Mapper
   const double f = cam_.fx, fb = f * baseline_m_;
   const double var = options_.init_inv_depth_std * options_.init_inv_depth_std;
   std::vector<DepthEstimate> set;
-  int with_disparity = 0;
+  int pixels = 0, with_disparity = 0;
   for (size_t i = range.second; i-- > range.first;) {  // newest first, as ESVO
     Eigen::Vector2d xr;
     if (!RectifiedPixel(in.recent_left.x[i], in.recent_left.y[i], &xr)) continue;
@@ -128,6 +129,7 @@ Status StereoMapper::Initialize(const MapperInput& in, SemiDenseMap* map, Mapper
     uint8_t& s = seen[static_cast<size_t>(y) * W + x];
     if (s) continue;
     s = 1;
+    ++pixels;
     const float d = disp[static_cast<size_t>(y) * W + x];
     if (d < 0.0f) continue;
     ++with_disparity;
@@ -143,12 +145,22 @@ Status StereoMapper::Initialize(const MapperInput& in, SemiDenseMap* map, Mapper
   }
   tick->kept = static_cast<int>(set.size());
   if (tick->kept < options_.init_min_points) {
+    // Which stage fell short, so that the user knows which key to change.
     std::ostringstream os;
     os << "initialisation: SGBM gave " << tick->kept << " points < mapper.init_min_points "
-       << options_.init_min_points << " (" << tick->events << " left events in the last "
-       << options_.init_event_window_s << " s, " << with_disparity
-       << " of their pixels with an SGBM disparity, the rest outside inverse depth ["
-       << options_.inv_depth_min << ", " << options_.inv_depth_max << "]); retrying at the next mapping tick";
+       << options_.init_min_points << ": " << tick->events << " left events in the last "
+       << options_.init_event_window_s << " s (at most mapper.events_per_tick " << options_.events_per_tick
+       << "), at " << pixels << " rectified pixels, " << with_disparity << " of them with an SGBM disparity, "
+       << tick->kept << " of those within inverse depth [" << options_.inv_depth_min << ", "
+       << options_.inv_depth_max << "] 1/m";
+    if (pixels < options_.init_min_points)
+      os << " (too few events: the camera moves slowly or the scene has little texture; "
+            "mapper.init_event_window_s widens the window)";
+    else if (with_disparity < options_.init_min_points)
+      os << " (SGBM found no disparity at most event pixels: time surfaces of the two cameras disagree)";
+    else
+      os << " (most disparities outside mapper.inv_depth_min/max)";
+    os << "; retrying at the next mapping tick";
     tick->message = os.str();
     tick->total_ms = MsSince(t0);
     return Status::Ok();
@@ -179,8 +191,21 @@ Status StereoMapper::Tick(const MapperInput& in, SemiDenseMap* map, MapperTick* 
   const auto t0 = std::chrono::steady_clock::now();
   const auto range =
       LatestWindow(in.recent_left, in.t_ns, SecToNs(options_.event_window_s), options_.events_per_tick);
-  const int n = static_cast<int>(range.second - range.first);
-  tick->events = n;
+  // The tick's events, newest first (as ESVO), optionally denoised.
+  std::vector<size_t> idx;
+  idx.reserve(range.second - range.first);
+  for (size_t i = range.second; i-- > range.first;) idx.push_back(i);
+  tick->events = static_cast<int>(idx.size());
+  if (options_.denoising) {
+    const std::vector<uint8_t> keep =
+        DenoiseEvents(in.recent_left.x, in.recent_left.y, idx, raw_width_, raw_height_);
+    size_t m = 0;
+    for (size_t k = 0; k < idx.size(); ++k)
+      if (keep[k]) idx[m++] = idx[k];
+    idx.resize(m);
+  }
+  tick->denoised = static_cast<int>(idx.size());
+  const int n = static_cast<int>(idx.size());
   const int W = cam_.width, H = cam_.height;
   const float* L = in.ts_left->values().data();
   const float* R = in.ts_right->values().data();
@@ -193,7 +218,7 @@ Status StereoMapper::Tick(const MapperInput& in, SemiDenseMap* map, MapperTick* 
   bm.zncc_threshold = options_.bm_zncc_threshold;
   bm.max_flat_fraction = options_.bm_max_flat_fraction;
 
-  // Slot i = the i-th newest event.
+  // Slot k = event idx[k].
   struct Slot {
     bool matched = false, kept = false, refined = false;
     Eigen::Vector2d x;
@@ -203,7 +228,7 @@ Status StereoMapper::Tick(const MapperInput& in, SemiDenseMap* map, MapperTick* 
   };
   std::vector<Slot> slots(n);
   ParallelFor(n, options_.num_threads, [&](int k) {
-    const size_t i = range.second - 1 - k;
+    const size_t i = idx[k];
     Slot& s = slots[k];
     if (!RectifiedPixel(in.recent_left.x[i], in.recent_left.y[i], &s.x)) return;
     const int x = static_cast<int>(std::floor(s.x.x())), y = static_cast<int>(std::floor(s.x.y()));
@@ -227,7 +252,7 @@ Status StereoMapper::Tick(const MapperInput& in, SemiDenseMap* map, MapperTick* 
   ParallelFor(n, options_.num_threads, [&](int k) {
     Slot& s = slots[k];
     if (!s.matched) return;
-    const size_t i = range.second - 1 - k;
+    const size_t i = idx[k];
     SE3 T_world_view;
     if (!PoseAt(in, in.recent_left.t_ns[i], &T_world_view)) return;
     const DepthResidual residual(*in.ts_left, *in.ts_right, cam_, baseline_m_, T_ref_world * T_world_view,

@@ -12,15 +12,13 @@
 //    becomes the first depth set and the map (published); else the tick
 //    reports how many points were found and why, and the next tick retries.
 //  - initialised: the latest events_per_tick left events of the last
-//    event_window_s; per event (independent, optionally on num_threads
-//    threads writing per-event slots, so results do not depend on the thread
-//    count): ZNCC block matching (block_matching.h) at the floored rectified
-//    pixel, the event's pose from `poses`, inverse-depth refinement
-//    (depth_refinement.h), culling by std, cost and range. The surviving set
-//    joins the recent depth sets (fusion_strategy), and a new DepthFrame at
-//    T_world_ref fuses them newest first (depth_fusion.h); once
-//    max_fusion_frames sets are kept it is cleaned (ESVO's rule), then
-//    optionally regularised. The fused map is published when it holds
+//    event_window_s (optionally denoised, event_denoising.h); per event (independent, optionally on
+//    num_threads threads writing per-event slots, so results do not depend on the thread count): ZNCC block
+//    matching (block_matching.h) at the floored rectified pixel, the event's pose from `poses`, inverse-depth
+//    refinement (depth_refinement.h), culling by std, cost and range. The surviving set joins the recent
+//    depth sets (fusion_strategy), and a new DepthFrame at T_world_ref fuses them newest first
+//    (depth_fusion.h); once max_fusion_frames sets are kept it is cleaned (ESVO's rule), then optionally
+//    regularised. The fused map is published when it holds
 //    >= min_map_points points.
 // Deterministic: the same inputs give the same map, bit for bit.
 #include <cstdint>
@@ -57,6 +55,7 @@ struct MapperTick {
   bool initialising = false;     // this tick ran the SGBM initialisation
   bool published = false;        // *map was replaced
   int events = 0;                // events considered
+  int denoised = 0;              // of those, left after denoising (all without it)
   int matched = 0;               // accepted by block matching
   int refined = 0;               // refinement succeeded
   int kept = 0;                  // survived culling (or SGBM points)

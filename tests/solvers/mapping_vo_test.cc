@@ -4,6 +4,7 @@
 // the odometry: the run starts at the identity and must still track.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -47,8 +48,9 @@ std::unique_ptr<Sequence> Planar() {
   return seq;
 }
 
-OdometryResult RunVo(const Sequence& seq, const TrackerConfig& cfg) {
-  Odometry odo(seq, cfg, OdometryOptions());
+OdometryResult RunVo(const Sequence& seq, const TrackerConfig& cfg,
+                     const OdometryOptions& oo = OdometryOptions()) {
+  Odometry odo(seq, cfg, oo);
   EXPECT_EQ(odo.map_source_name(), "stereo");  // auto: no ground-truth depth
   EXPECT_EQ(odo.reinit(), ReinitMode::kMap);
   EXPECT_TRUE(odo.Open().ok());
@@ -102,6 +104,31 @@ TEST(StereoVo, TracksPlanarWithoutAnyGroundTruthAndIsDeterministic) {
     ASSERT_EQ(r2.trajectory[i].T_world_cam.quaternion().coeffs(),
               r.trajectory[i].T_world_cam.quaternion().coeffs());
   }
+}
+
+TEST(StereoVo, EveryTrackerConfigRunsMapStereoUnchanged) {
+  const std::unique_ptr<Sequence> seq = Planar();
+  ASSERT_TRUE(seq);
+  const HiddenTruth hidden(*seq, false);
+  int configs = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(EVTRACK_SOURCE_DIR) + "/configs/trackers")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    ++configs;
+    const TrackerConfig cfg = TrackerConfig::FromFile(entry.path().string());
+    OdometryOptions oo;
+    oo.t_stop_ns = seq->t_begin_ns() + SecToNs(0.8);
+    const OdometryResult r = RunVo(hidden, cfg, oo);
+    // The mapper initialised, kept publishing, and the tracker followed it.
+    EXPECT_GE(r.map_updates, 8);
+    EXPECT_GE(r.trajectory.size(), 60u);
+    EXPECT_LE(r.lost_frames, 5);
+    TrajectoryErrors e;
+    ASSERT_TRUE(EvaluateTrajectory(*seq->groundtruth(), r.trajectory, TrajectoryEvalOptions(), &e).ok());
+    EXPECT_LT(e.ate_rmse_m, 0.05);
+  }
+  EXPECT_EQ(configs, 6);
 }
 
 TEST(StereoVo, BadMapperKeysAndMonocularInputsAreRefusedByName) {
