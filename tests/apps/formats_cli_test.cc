@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/io/aedat4.h"
+#include "core/io/event_h5_datasets.h"
 #include "core/io/prophesee_evt.h"
 #include "core/io/ros_msgs.h"
 
@@ -127,6 +129,56 @@ TEST(AppsFormats, ConvertToTheProjectFormatNeedsACalibration) {
   EXPECT_EQ(j["format"], "evtrack");
   EXPECT_EQ(j["events"]["total"], 3000);
   EXPECT_EQ(j["stereo"], false);
+}
+
+// info --json (the bag keys) and convert to a dvs_msgs bag on bare AEDAT4,
+// M3ED and TUM-VIE files: the same event counts come back from the bag.
+TEST(AppsFormats, InfoAndConvertOnEveryBareFormat) {
+  evtrack::EventStream left, right;
+  for (int i = 0; i < 4000; ++i) {
+    left.Append(static_cast<uint16_t>(i % 640), static_cast<uint16_t>(i % 480), 1000000000LL + i * 50000LL,
+                i % 4 == 0);
+    right.Append(static_cast<uint16_t>(i % 600), static_cast<uint16_t>(i % 400), 1000000000LL + i * 40000LL,
+                 i % 2);
+  }
+  const std::string aedat = Tmp("rec.aedat4");
+  ASSERT_TRUE(evtrack::WriteAedat4Events(aedat, 1, left, &right, 640, 480, 500).ok());
+  const std::string m3ed = Tmp("rec_data.h5");
+  ASSERT_TRUE(evtrack::WriteLayoutH5Events(m3ed,
+                                           {{evtrack::M3edEventLayout(evtrack::CameraSide::kLeft), &left},
+                                            {evtrack::M3edEventLayout(evtrack::CameraSide::kRight), &right}},
+                                           true)
+                  .ok());
+  evtrack::H5EventLayout tumvie;
+  tumvie.t_offset = "";
+  const std::string tl = Tmp("rec-events_left.h5"), tr = Tmp("rec-events_right.h5");
+  ASSERT_TRUE(evtrack::WriteLayoutH5Events(tl, {{tumvie, &left}}, false).ok());
+  ASSERT_TRUE(evtrack::WriteLayoutH5Events(tr, {{tumvie, &right}}, false).ok());
+  const struct {
+    std::string path, format;
+    int width;
+  } cases[] = {{aedat, "aedat4", 640}, {m3ed, "m3ed", 1280}, {tl, "tumvie", 1280}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.format);
+    Result r = RunCli("info --json " + c.path);
+    ASSERT_EQ(r.code, 0) << r.out;
+    nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["format"], c.format);
+    EXPECT_EQ(j["width"], c.width);
+    EXPECT_EQ(j["stereo"], true);
+    EXPECT_EQ(j["events"]["total"], 8000);
+    EXPECT_EQ(j["events"]["positive"], 1000 + 2000);
+    EXPECT_EQ(j["events"]["negative"], 8000 - 3000);
+    const std::string bag = Tmp(c.format + ".bag");
+    std::remove(bag.c_str());
+    r = RunCli("convert " + c.path + " --out " + bag);
+    ASSERT_EQ(r.code, 0) << r.out;
+    r = RunCli("info --json " + bag);
+    ASSERT_EQ(r.code, 0) << r.out;
+    j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["events"]["total"], 8000);
+    EXPECT_EQ(j["events_right"], 4000);
+  }
 }
 
 }  // namespace
