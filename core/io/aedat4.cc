@@ -162,10 +162,14 @@ class Aedat4EventSource : public EventSource {
 
   Status ReadUntil(int64_t t_end_ns, EventStream* out) override {
     while (!eof_ && (head_ == pending_.size() || pending_.t_back_ns() < t_end_ns)) {
-      if (head_ == pending_.size() && head_ > 0) {
+      // Everything pending is below t_end_ns: drop what was delivered, so
+      // pending_ holds about one packet beyond the slice (bounded memory).
+      if (head_ == pending_.size()) {
         pending_.Clear();
-        head_ = 0;
+      } else if (head_ > 0) {
+        pending_.KeepLatest(pending_.size() - head_);
       }
+      head_ = 0;
       EVTRACK_RETURN_IF_ERROR(NextPacket());
     }
     const auto& t = pending_.t_ns();

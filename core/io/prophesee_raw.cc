@@ -323,10 +323,15 @@ Status PropheseeRawReader::ReadChunk(EventStream* out, std::vector<EvtTrigger>* 
 Status PropheseeRawReader::ReadUntil(int64_t t_end_ns, EventStream* out) {
   bool resort = false;
   while (!eof_ && (head_ == pending_.size() || pending_.t_back_ns() < t_end_ns)) {
-    if (head_ == pending_.size() && head_ > 0) {
+    // Everything pending is below t_end_ns: drop what was delivered before
+    // decoding the next chunk, so pending_ stays within about two chunks (its
+    // storage reused, never regrown) and each event moves at most once.
+    if (head_ == pending_.size()) {
       pending_.Clear();
-      head_ = 0;
+    } else if (head_ > 0) {
+      pending_.KeepLatest(pending_.size() - head_);
     }
+    head_ = 0;
     const size_t before = pending_.size();
     EVTRACK_RETURN_IF_ERROR(ReadChunk(&pending_, nullptr, &eof_));
     if (pending_.size() > before) {
@@ -359,10 +364,6 @@ Status PropheseeRawReader::ReadUntil(int64_t t_end_ns, EventStream* out) {
     last_delivered_ns_ = t[k - 1];
   }
   head_ = k;
-  if (head_ > (1u << 20) && head_ * 2 > pending_.size()) {
-    pending_.KeepLatest(pending_.size() - head_);
-    head_ = 0;
-  }
   return Status::Ok();
 }
 

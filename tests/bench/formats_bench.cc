@@ -88,11 +88,17 @@ void BM_ReadRawFile(benchmark::State& state) {
       state.SkipWithError("open failed");
       break;
     }
+    size_t n = 0;
     for (int64_t t = 10000000; !r->Done(); t += 10000000) {
       out.Clear();
       if (!r->ReadUntil(t, &out).ok()) break;
-      total += out.size();
+      n += out.size();
     }
+    if (n != BenchEvents().size()) {
+      state.SkipWithError("the reader did not deliver every event");
+      break;
+    }
+    total += n;
   }
   state.SetItemsProcessed(static_cast<int64_t>(total));
   state.counters["bytes_per_event"] = static_cast<double>(f.words.size()) / kEvents;
@@ -133,14 +139,20 @@ void ReadSequence(benchmark::State& state, const std::string& path) {
       state.SkipWithError("open failed");
       break;
     }
+    size_t n = 0;
     for (int64_t t = seq->t_begin_ns() + 10000000; !src->Done(); t += 10000000) {
       out.Clear();
       if (!src->ReadUntil(t, &out).ok()) {
         state.SkipWithError("read failed");
         return;
       }
-      total += out.size();
+      n += out.size();
     }
+    if (n != BenchEvents().size()) {
+      state.SkipWithError("the reader did not deliver every event");
+      return;
+    }
+    total += n;
   }
   state.SetItemsProcessed(static_cast<int64_t>(total));
 }
