@@ -54,7 +54,12 @@ void DatasetConfig::Read(YamlReader& r) {
     YamlReader g = r.Child("groundtruth");
     g.Get("file", &groundtruth_file);
     groundtruth_file = Resolve(r.file(), groundtruth_file);
-    g.Get("time_offset_s", &groundtruth_time_offset_s);
+    if (g.Has("time_offset_s")) {
+      std::string text;
+      g.Get("time_offset_s", &text);
+      if (!ParseSecToNs(text, &groundtruth_time_offset_ns))
+        g.Fail("time_offset_s", "expected a number of seconds, got '" + text + "'");
+    }
     std::vector<double> T;
     g.Get("T_gt_leftcam", &T);
     if (!T.empty()) {
@@ -102,8 +107,8 @@ bool DatasetConfig::Check(std::string* why) const {
     *why = "calibration.format must be esvo, kalibr, dsec or evtrack, got '" + f + "'";
     return false;
   }
-  if (!std::isfinite(groundtruth_time_offset_s) || std::abs(groundtruth_time_offset_s) > 1e6) {
-    *why = "groundtruth.time_offset_s must be a finite number of seconds";
+  if (std::abs(groundtruth_time_offset_ns) > 4 * kNsPerSec * 1000000000LL) {
+    *why = "groundtruth.time_offset_s must lie within +-4e9 s";
     return false;
   }
   if (sensor_width < 0 || sensor_height < 0 || sensor_width > 16384 || sensor_height > 16384) {
@@ -112,8 +117,6 @@ bool DatasetConfig::Check(std::string* why) const {
   }
   return true;
 }
-
-int64_t DatasetConfig::groundtruth_time_offset_ns() const { return SecToNs(groundtruth_time_offset_s); }
 
 Status LoadDatasetConfig(const std::string& path, DatasetConfig* out) {
   DatasetConfig c;
@@ -147,7 +150,7 @@ Status ConfigCalibration(const DatasetConfig& c, StereoRig* rig, bool* found) {
 }
 
 void ApplyGroundtruthConfig(const DatasetConfig& config, Trajectory* traj) {
-  const int64_t dt = config.groundtruth_time_offset_ns();
+  const int64_t dt = config.groundtruth_time_offset_ns;
   for (StampedPose& p : traj->mutable_poses()) {
     p.t_ns += dt;
     p.T_world_cam = p.T_world_cam * config.T_gt_leftcam;

@@ -22,7 +22,8 @@
 //     right: { ... }    # T_right_left inside left (or right)
 //   groundtruth:
 //     file: ""          # a TUM file replacing the format's own ground truth
-//     time_offset_s: 0  # added to ground-truth stamps (onto the event clock)
+//     time_offset_s: 0  # added to ground-truth stamps (onto the event clock);
+//                       # exact to the ns, |offset| <= 4e9 s (Unix time fits)
 //     T_gt_leftcam: []  # 16 numbers row-major: T_world_leftcam = T_world_gt * T_gt_leftcam
 //   sensor:
 //     width: 0          # resolution for formats that do not store it (ECD:
@@ -55,7 +56,9 @@ struct DatasetConfig {
   StereoRig inline_rig;
 
   std::string groundtruth_file;  // resolved
-  double groundtruth_time_offset_s = 0.0;
+  // groundtruth.time_offset_s, parsed exactly (9 decimals kept, so that a
+  // Unix-time offset onto a sensor clock starting at 0 keeps nanoseconds).
+  int64_t groundtruth_time_offset_ns = 0;
   SE3 T_gt_leftcam;
 
   int sensor_width = 0;
@@ -66,7 +69,6 @@ struct DatasetConfig {
   // Throws evtrack::Error naming the file and the key.
   void Read(YamlReader& r);
   bool Check(std::string* why) const;
-  int64_t groundtruth_time_offset_ns() const;
 };
 
 // Loads and checks a dataset config; an empty path gives the defaults.

@@ -354,6 +354,14 @@ Status WriteLayoutH5Events(const std::string& path, const std::vector<H5LayoutCa
     EVTRACK_RETURN_IF_ERROR(
         WriteColumn(file.get(), path, l.p, H5T_STD_U8LE, H5T_NATIVE_UINT8, e.polarity().data(), n, lzf));
     if (!l.ms_to_idx.empty()) {
+      // The index counts milliseconds from t = 0 (TUM-VIE's stamps start at
+      // the sequence start): refuse epoch-scale stamps rather than allocate.
+      constexpr int64_t kMaxIndexMs = int64_t{100} * 1000 * 1000;  // ~28 hours
+      if (n > 0 && (t_us[0] < 0 || t_us[n - 1] / 1000 > kMaxIndexMs))
+        return Status::Error(path + ": " + l.ms_to_idx +
+                             " counts milliseconds from t = 0, but the events span " +
+                             std::to_string(t_us[0]) + " .. " + std::to_string(t_us[n - 1]) +
+                             " us; write stamps from the sequence start");
       std::vector<uint64_t> ms;
       for (size_t i = 0; i < n; ++i)
         while (static_cast<int64_t>(ms.size()) * 1000 <= t_us[i]) ms.push_back(i);

@@ -47,7 +47,8 @@ Status OpenM3edSequence(const std::string& path, const DatasetConfig& config, st
 // Writes events in other layouts (fixtures, benchmarks): for each camera its
 // layout's x, y (u16), t (i64 microseconds: t_ns / 1000), p (u8) datasets,
 // chunks of 16384, LZF-compressed if lzf, and layout.ms_to_idx (index of the
-// first event with t >= 1000 k us) unless empty. Truncates the file.
+// first event with t >= 1000 k us; stamps must lie in 0 .. ~28 h, else an error)
+// unless empty. Truncates the file.
 struct H5LayoutCamera {
   H5EventLayout layout;
   const EventStream* events = nullptr;

@@ -295,6 +295,26 @@ TEST(EventH5Configs, TumvieAndM3edConfigsLoad) {
   }
 }
 
+TEST(EventH5Configs, GroundTruthOffsetIsExactAndBounded) {
+  // A sensor clock from 0 (RAW, TUM-VIE) against Unix-time ground truth.
+  const std::string path = Dir("offset") + "/d.yaml";
+  auto load = [&](const std::string& value, DatasetConfig* c) {
+    std::ofstream(path) << "groundtruth:\n  time_offset_s: " << value << "\n";
+    return LoadDatasetConfig(path, c);
+  };
+  DatasetConfig c;
+  Status s = load("-1600000000.123456789", &c);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(c.groundtruth_time_offset_ns, -1600000000123456789LL);
+  for (const char* bad : {"abc", "5e9", "[1, 2]"}) {
+    SCOPED_TRACE(bad);
+    s = load(bad, &c);
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.message().find(path), std::string::npos) << s.message();
+    EXPECT_NE(s.message().find("time_offset_s"), std::string::npos) << s.message();
+  }
+}
+
 TEST(M3ed, LayoutWriterRoundTrip) {
   EventStream l, r;
   std::mt19937 rng(9);
@@ -318,6 +338,18 @@ TEST(M3ed, LayoutWriterRoundTrip) {
   ASSERT_TRUE(src->ReadUntil(INT64_MAX, &got).ok());
   EXPECT_EQ(got.t_ns(), r.t_ns());
   EXPECT_EQ(got.y(), r.y());
+}
+
+TEST(Tumvie, LayoutWriterRefusesEpochStampsForItsMsIndex) {
+  EventStream e;
+  e.Append(1, 2, 1600000000LL * 1000000000LL, 1);  // 1.6e9 s: a ms index from 0 would need 1.6e12 entries
+  H5EventLayout tumvie;
+  tumvie.t_offset = "";
+  const std::string path = Dir("tumvie_writer") + "/seq-events_left.h5";
+  const Status s = WriteLayoutH5Events(path, {{tumvie, &e}}, false);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find(path), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("ms_to_idx counts milliseconds from t = 0"), std::string::npos) << s.message();
 }
 
 }  // namespace
