@@ -1,6 +1,6 @@
-// `evtrack info` and `evtrack convert` on bare recordings (Prophesee RAW):
-// no calibration needed for info and for a dvs_msgs bag; the project's format
-// asks for one.
+// `evtrack info` and `evtrack convert` on bare recordings (Prophesee RAW,
+// AEDAT4, M3ED, TUM-VIE): no calibration needed for info and for a dvs_msgs
+// bag; the project's format asks for one; a converted recording tracks.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -13,6 +13,8 @@
 #include "core/io/event_h5_datasets.h"
 #include "core/io/prophesee_evt.h"
 #include "core/io/ros_msgs.h"
+#include "core/io/sequence.h"
+#include "core/time.h"
 
 namespace {
 
@@ -179,6 +181,79 @@ TEST(AppsFormats, InfoAndConvertOnEveryBareFormat) {
     EXPECT_EQ(j["events"]["total"], 8000);
     EXPECT_EQ(j["events_right"], 4000);
   }
+}
+
+// A user's path end to end: a stereo recording in AEDAT4, M3ED and TUM-VIE
+// (the simulator's events written by the project's writers; TUM-VIE's clock
+// starts at 0, its ground truth comes with time_offset_s), converted with a
+// dataset config giving the calibration and ground truth, then tracked with
+// the stereo mapper. The three give the same poses; the ATE is bounded.
+TEST(AppsFormats, ConvertedRecordingsTrackAlike) {
+  const std::string sim = Tmp("track_sim");
+  Result r = RunCli("simulate --sequence simu_office_planar --duration 1 --out " + sim);
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::unique_ptr<evtrack::Sequence> seq;
+  ASSERT_TRUE(evtrack::OpenSequence(sim, evtrack::SequenceOpenOptions(), &seq).ok());
+  evtrack::EventStream ev[2], from0[2];
+  const int64_t base_ns = seq->t_begin_ns();
+  for (int side = 0; side < 2; ++side) {
+    std::unique_ptr<evtrack::EventSource> src;
+    ASSERT_TRUE(seq->OpenEvents(static_cast<evtrack::CameraSide>(side), &src).ok());
+    ASSERT_TRUE(src->ReadUntil(INT64_MAX, &ev[side]).ok());
+    for (size_t i = 0; i < ev[side].size(); ++i)
+      from0[side].Append(ev[side].x()[i], ev[side].y()[i], ev[side].t_ns()[i] - base_ns,
+                         ev[side].polarity()[i]);
+  }
+  const int w = seq->rig().left.width, h = seq->rig().left.height;
+  const std::string aedat = Tmp("track.aedat4"), m3ed = Tmp("track_data.h5");
+  const std::string tumvie = Tmp("track-events_left.h5");
+  ASSERT_TRUE(evtrack::WriteAedat4Events(aedat, 1, ev[0], &ev[1], w, h, 4096).ok());
+  ASSERT_TRUE(evtrack::WriteLayoutH5Events(m3ed,
+                                           {{evtrack::M3edEventLayout(evtrack::CameraSide::kLeft), &ev[0]},
+                                            {evtrack::M3edEventLayout(evtrack::CameraSide::kRight), &ev[1]}},
+                                           true)
+                  .ok());
+  evtrack::H5EventLayout tumvie_layout;
+  tumvie_layout.t_offset = "";
+  ASSERT_TRUE(evtrack::WriteLayoutH5Events(tumvie, {{tumvie_layout, &from0[0]}}, false).ok());
+  ASSERT_TRUE(
+      evtrack::WriteLayoutH5Events(Tmp("track-events_right.h5"), {{tumvie_layout, &from0[1]}}, false).ok());
+  auto config = [&](const std::string& name, const std::string& offset) {
+    const std::string path = Tmp(name + ".yaml");
+    std::ofstream(path) << "name: " << name << "\ncalibration: {source: file, file: " << sim
+                        << "/calib.yaml}\ngroundtruth: {file: " << sim
+                        << "/groundtruth.txt, time_offset_s: " << offset << "}\n";
+    return path;
+  };
+  const std::string same_clock = config("same_clock", "0");
+  const std::string from_zero = config("from_zero", "-" + evtrack::FormatSec9(base_ns));
+  const struct {
+    std::string path, dataset, name;
+  } cases[] = {{aedat, same_clock, "aedat4"}, {m3ed, same_clock, "m3ed"}, {tumvie, from_zero, "tumvie"}};
+  std::string poses[3];
+  for (int i = 0; i < 3; ++i) {
+    SCOPED_TRACE(cases[i].name);
+    const std::string folder = Tmp("track_conv_" + cases[i].name), out = Tmp("track_out_" + cases[i].name);
+    r = RunCli("convert " + cases[i].path + " --dataset " + cases[i].dataset + " --json --out " + folder);
+    ASSERT_EQ(r.code, 0) << r.out;
+    nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["stereo"], true);
+    EXPECT_GT(j["groundtruth_poses"], 150);
+    r = RunCli("track --config " + std::string(EVTRACK_SOURCE_DIR) + "/configs/trackers/ts.yaml --sequence " +
+               folder + " --map stereo --end 0.6 --json --out " + out);
+    ASSERT_EQ(r.code, 0) << r.out;
+    std::ifstream run(out + "/run.json");
+    j = nlohmann::json::parse(run);
+    EXPECT_GT(j["ate"]["matched_poses"], 40);
+    EXPECT_LT(j["ate"]["rmse_m"], 0.05);
+    // The pose columns (the stamps differ by TUM-VIE's clock).
+    std::ifstream traj(out + "/trajectory.txt");
+    for (std::string line; std::getline(traj, line);)
+      if (!line.empty() && line[0] != '#') poses[i] += line.substr(line.find(' ')) + "\n";
+  }
+  EXPECT_FALSE(poses[0].empty());
+  EXPECT_EQ(poses[0], poses[1]);
+  EXPECT_EQ(poses[0], poses[2]);
 }
 
 }  // namespace
