@@ -6,6 +6,7 @@
 #include "core/io/ecd.h"
 #include "core/io/event_h5_datasets.h"
 #include "core/io/evtrack_format.h"
+#include "core/io/h5_unknown.h"
 #include "core/io/mvsec.h"
 #include "core/io/prophesee_raw.h"
 #include "core/io/rosbag_sequence.h"
@@ -23,6 +24,7 @@ void RegisterAllSequenceFormats() {
   RegisterEventH5DatasetFormats();  // HDF5: M3ED (prophesee/left/x), TUM-VIE (events/x, no t_offset)
   RegisterMvsecFormat();            // HDF5 with davis/left/events
   RegisterDsecFormat();             // HDF5 with events/{x,y,t,p}
+  RegisterUnknownHdf5Format();      // any other HDF5 file: an error saying why (truncated, unknown layout)
 }
 
 }  // namespace evtrack

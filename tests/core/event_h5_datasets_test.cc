@@ -14,6 +14,7 @@
 
 #include "core/io/h5_events.h"
 #include "core/io/h5_filters.h"
+#include "core/io/h5_unknown.h"
 
 namespace evtrack {
 namespace {
@@ -313,6 +314,51 @@ TEST(EventH5Configs, GroundTruthOffsetIsExactAndBounded) {
     EXPECT_NE(s.message().find(path), std::string::npos) << s.message();
     EXPECT_NE(s.message().find("time_offset_s"), std::string::npos) << s.message();
   }
+}
+
+TEST(Hdf5Fallback, TruncatedFileAndUnknownLayoutSayWhy) {
+  EventStream e;
+  for (int i = 0; i < 50000; ++i)
+    e.Append(static_cast<uint16_t>(i % 1280), static_cast<uint16_t>(i % 720), 1000LL * i, i & 1);
+  const std::string whole = Dir("fallback") + "/seq_data.h5";
+  ASSERT_TRUE(WriteLayoutH5Events(whole, {{M3edEventLayout(CameraSide::kLeft), &e}}, true).ok());
+  std::ifstream in(whole, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  uint64_t eof = 0;
+  ASSERT_TRUE(ReadHdf5EndOfFileAddress(whole, &eof).ok());
+  EXPECT_EQ(eof, bytes.size());
+  const std::string cut = Dir("fallback") + "/cut_data.h5";
+  std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
+  std::unique_ptr<Sequence> seq;
+  Status s = OpenSequence(cut, SequenceOpenOptions(), &seq);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find(cut + ": truncated HDF5 file: its superblock puts the end of the file at byte " +
+                             std::to_string(bytes.size()) + ", but the file ends at byte " +
+                             std::to_string(bytes.size() / 2)),
+            std::string::npos)
+      << s.message();
+  // Readable, but of no known layout.
+  H5EventLayout other;
+  other.x = "cam/x";
+  other.y = "cam/y";
+  other.t = "cam/t";
+  other.p = "cam/p";
+  other.ms_to_idx = "";
+  other.t_offset = "";
+  const std::string unknown = Dir("fallback") + "/other.h5";
+  ASSERT_TRUE(WriteLayoutH5Events(unknown, {{other, &e}}, false).ok());
+  s = OpenSequence(unknown, SequenceOpenOptions(), &seq);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find(unknown + ": an HDF5 file of no known layout"), std::string::npos)
+      << s.message();
+  EXPECT_NE(s.message().find("top-level objects: cam"), std::string::npos) << s.message();
+  // A damaged superblock names the byte.
+  bytes[13] = 7;
+  const std::string bad = Dir("fallback") + "/bad_data.h5";
+  std::ofstream(bad, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  s = OpenSequence(bad, SequenceOpenOptions(), &seq);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("size of offsets 7 at byte 13"), std::string::npos) << s.message();
 }
 
 TEST(M3ed, LayoutWriterRoundTrip) {
