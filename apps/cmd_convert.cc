@@ -113,10 +113,12 @@ EVTRACK_REGISTER_COMMAND(
      "writes any readable input (or a time slice of it) in the project's sequence format",
      "evtrack convert PATH --out DIR|X.bag [--start S] [--end S] [--dataset configs/datasets/X.yaml] "
      "[--json]\n\n"
-     "PATH: a ROS bag, an MVSEC or DSEC HDF5 file, a Prophesee .raw file, an Event Camera\n"
-     "Dataset folder, a sequence folder or a built-in name. --start/--end: seconds from the\n"
-     "beginning of the input. DIR must be missing, empty or a sequence folder (then\n"
-     "rewritten); the project's format needs a calibration (--dataset for bare files).\n"
+     "PATH: a ROS bag, an MVSEC, DSEC, TUM-VIE or M3ED HDF5 file, a Prophesee .raw file, a\n"
+     "DV .aedat4 file, an Event Camera Dataset folder, a sequence folder or a built-in name\n"
+     "(what evtrack info reads). --start/--end: seconds from the beginning of the input.\n"
+     "DIR must be missing, empty or a sequence folder (then rewritten); the project's\n"
+     "format needs a calibration (--dataset for bare files: calibration.file, e.g. a\n"
+     "Kalibr camchain; ground truth with groundtruth.file and time_offset_s).\n"
      "--out X.bag writes a ROS bag instead: dvs_msgs/EventArray on /davis/left/events\n"
      "(and /davis/right/events), 1 ms per message, camera_info if calibrated, ground truth\n"
      "as geometry_msgs/PoseStamped on /groundtruth/pose (for ESVO and other ROS tools).",

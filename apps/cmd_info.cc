@@ -137,10 +137,13 @@ EVTRACK_REGISTER_COMMAND(kInfo,
                          {"info",
                           "summarises any readable input: format, counts, duration, resolution",
                           "evtrack info PATH|NAME [--dataset configs/datasets/X.yaml] [--json]\n\n"
-                          "PATH: a TUM trajectory (.txt, 8 columns), a sequence folder, a bag, an HDF5\n"
-                          "file, a Prophesee .raw file, an Event Camera Dataset folder, or a built-in\n"
-                          "sequence name. Bare files need no calibration: the resolution comes from\n"
-                          "the file; external triggers are reported apart from the event counts.",
+                          "PATH: a TUM trajectory (.txt, 8 columns), a sequence folder, a ROS bag\n"
+                          "(dvs_msgs, prophesee_event_msgs, event_camera_msgs), an HDF5 file (MVSEC,\n"
+                          "DSEC, TUM-VIE, M3ED), a Prophesee .raw file (EVT 2.0/2.1/3.0), a DV .aedat4\n"
+                          "file, an Event Camera Dataset folder, or a built-in sequence name; the\n"
+                          "format is detected by content. Bare files need no calibration: the\n"
+                          "resolution comes from the file; external triggers are reported apart from\n"
+                          "the event counts; IMU / trigger / frame streams are listed as topics.",
                           {"dataset", "duration", "seed"},
                           &RunInfo});
 

@@ -1,5 +1,7 @@
 // rpg_trajectory_evaluation's relative error: rules on small known cases, and
-// against the figures rpg wrote for a released trajectory (ES-PTAM, desk).
+// against the figures rpg wrote for released trajectories (ES-PTAM: rpg desk;
+// DSEC zurich_city_04_b with start_end_time.yaml and leftovers of another
+// evaluation in the same folder).
 #include "core/eval/rpg_relative_error.h"
 
 #include <gtest/gtest.h>
@@ -135,6 +137,45 @@ TEST(RpgRelativeError, MatchesTheFiguresPublishedWithEsPtamDesk) {
     n[n.find('.')] = '_';
     ASSERT_EQ(n, files[i]);
     const YAML::Node y = YAML::LoadFile(dir + "relative_error_statistics_" + n + ".yaml");
+    ExpectStats(e.trans, y["trans"], n + " trans");
+    ExpectStats(e.trans_perc, y["trans_perc"], n + " trans_perc");
+    ExpectStats(e.rot, y["rot"], n + " rot");
+    ExpectStats(e.rot_deg_per_m, y["rot_deg_per_m"], n + " rot_deg_per_m");
+    ExpectStats(e.yaw, y["yaw"], n + " yaw");
+    ExpectStats(e.gravity, y["gravity"], n + " gravity");
+  }
+}
+
+TEST(RpgRelativeError, MatchesEsPtamDsecZc04bWhereTheFilesAreThisEstimates) {
+  const std::string dir = std::string(EVTRACK_SOURCE_DIR) + "/tests/data/rpg/esptam_dsec_zc04b/";
+  Trajectory gt, est;
+  ASSERT_TRUE(ReadTum(dir + "stamped_groundtruth.txt", &gt).ok());
+  ASSERT_TRUE(ReadTum(dir + "stamped_traj_estimate.txt", &est).ok());
+  RpgRelativeErrorOptions o;  // eval_cfg.yaml: se3, all frames
+  const YAML::Node window = YAML::LoadFile(dir + "start_end_time.yaml");
+  ASSERT_TRUE(ParseSecToNs(window["start_time_sec"].Scalar(), &o.start_ns));
+  ASSERT_TRUE(ParseSecToNs(window["end_time_sec"].Scalar(), &o.end_ns));
+  RpgRelativeErrorResult r;
+  const Status s = ComputeRpgRelativeErrors(gt, est, o, &r);
+  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_EQ(r.per_distance.size(), 5u);
+  const double want_m[] = {5.88, 11.77, 17.66, 23.55, 29.43};  // rpg's cache for this estimate
+  for (int i = 0; i < 5; ++i) {
+    const RpgRelativeError& e = r.per_distance[i];
+    EXPECT_NEAR(e.distance_m, want_m[i], 1e-12);
+    char name[16];
+    std::snprintf(name, sizeof(name), "%.1f", e.distance_m);
+    std::string n = name;
+    n[n.find('.')] = '_';
+    const YAML::Node y = YAML::LoadFile(dir + "relative_error_statistics_" + n + ".yaml");
+    if (n == "11_8") {
+      // Overwritten by the other evaluation's 11.85 m (README.md): same
+      // sample count, its own figures; this estimate's are rpg's cached ones.
+      EXPECT_EQ(e.trans.num_samples, y["trans"]["num_samples"].as<size_t>());
+      EXPECT_NEAR(y["trans"]["rmse"].as<double>(), 17.7278442642, 1e-9);
+      EXPECT_NEAR(e.trans.rmse, 0.282927953832, 1e-11);
+      continue;
+    }
     ExpectStats(e.trans, y["trans"], n + " trans");
     ExpectStats(e.trans_perc, y["trans_perc"], n + " trans_perc");
     ExpectStats(e.rot, y["rot"], n + " rot");

@@ -1,0 +1,2 @@
+align_type: se3
+align_num_frames: -1
