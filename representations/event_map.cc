@@ -31,13 +31,7 @@ void Validate(const EventMapOptions& o, std::string* key, std::string* why) {
 }  // namespace
 
 void EventMapOptions::Read(YamlReader& r) {
-  r.Get("num_events", &num_events);
-  r.Get("blur_kernel", &blur_kernel);
-  r.Get("blur_sigma", &blur_sigma);
-  r.Get("polarity", &polarity);
-  r.Get("stamp", &stamp);
-  r.Get("trigger", &trigger);
-  r.Finish();
+  ReadFields(r, this);
   std::string key, why;
   Validate(*this, &key, &why);
   if (!key.empty()) r.Fail(key, why);
@@ -47,7 +41,7 @@ bool EventMapOptions::Check(std::string* why) const {
   std::string key, msg;
   Validate(*this, &key, &msg);
   if (key.empty()) return true;
-  *why = "event map: '" + key + "' " + msg;
+  *why = KeyError("em." + key, msg);
   return false;
 }
 

@@ -34,10 +34,21 @@ struct EventMapOptions {
   double blur_sigma = 0.0;        // <= 0: from the size (OpenCV rule)
   std::string polarity = "both";  // both | on | off
   std::string stamp = "frame";    // frame | window_middle
-  std::string trigger = "rate";   // rate | every_n (advisory, see above)
+  std::string trigger = "rate";   // rate | every_n (see above)
+
+  template <class Self, class V>
+  static void Fields(Self& s, V&& v) {
+    v("num_events", s.num_events);
+    v("blur_kernel", s.blur_kernel);
+    v("blur_sigma", s.blur_sigma);
+    v("polarity", s.polarity);
+    v("stamp", s.stamp);
+    v("trigger", s.trigger);
+  }
 
   void Read(YamlReader& r);  // throws Error naming file and key; calls r.Finish()
   bool Check(std::string* why) const;
+  YAML::Node ToYaml() const { return FieldsToYaml(*this); }
 };
 
 class EventMap : public Representation {
@@ -46,6 +57,7 @@ class EventMap : public Representation {
   static std::unique_ptr<Representation> Create(YamlReader* options, const StereoRig& rig, CameraSide side);
 
   std::string name() const override { return "em"; }
+  YAML::Node OptionsYaml() const override { return options_.ToYaml(); }
   void AddEvents(const EventView& events) override;
   std::shared_ptr<const TrackingImage> Build(int64_t t_ns) override;
   std::vector<float> BuildPositive(int64_t t_ns) override;

@@ -40,6 +40,8 @@ class Representation {
  public:
   virtual ~Representation() = default;
   virtual std::string name() const = 0;  // "ts", "em", ...
+  // The effective options (defaults filled), for the run's config.yaml.
+  virtual YAML::Node OptionsYaml() const { return YAML::Node(YAML::NodeType::Map); }
   // Feeds events of the rig's camera `side`, RAW pixels, time-sorted, each
   // event exactly once, in order across calls. Events outside the raw sensor
   // or rectifying outside the rectified image are counted but not used.

@@ -57,12 +57,7 @@ void Validate(const TimeSurfaceOptions& o, std::string* key, std::string* why) {
 }  // namespace
 
 void TimeSurfaceOptions::Read(YamlReader& r) {
-  r.Get("decay_s", &decay_s);
-  r.Get("blur_kernel", &blur_kernel);
-  r.Get("blur_sigma", &blur_sigma);
-  r.Get("polarity", &polarity);
-  r.Get("median_filter", &median_filter);
-  r.Finish();
+  ReadFields(r, this);
   std::string key, why;
   Validate(*this, &key, &why);
   if (!key.empty()) r.Fail(key, why);
@@ -72,7 +67,7 @@ bool TimeSurfaceOptions::Check(std::string* why) const {
   std::string key, msg;
   Validate(*this, &key, &msg);
   if (key.empty()) return true;
-  *why = "time surface: '" + key + "' " + msg;
+  *why = KeyError("ts." + key, msg);
   return false;
 }
 

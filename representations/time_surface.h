@@ -31,10 +31,20 @@ struct TimeSurfaceOptions {
   std::string polarity = "both";  // both | on | off
   int median_filter = 0;          // 0 = off, 3 or 5 (reference: 3)
 
+  template <class Self, class V>
+  static void Fields(Self& s, V&& v) {
+    v("decay_s", s.decay_s);
+    v("blur_kernel", s.blur_kernel);
+    v("blur_sigma", s.blur_sigma);
+    v("polarity", s.polarity);
+    v("median_filter", s.median_filter);
+  }
+
   // Reads the keys above from `r` and calls r.Finish(); throws Error naming
   // file and key on a wrong type or value.
   void Read(YamlReader& r);
   bool Check(std::string* why) const;
+  YAML::Node ToYaml() const { return FieldsToYaml(*this); }
 };
 
 class TimeSurface : public Representation {
@@ -46,6 +56,7 @@ class TimeSurface : public Representation {
   static std::unique_ptr<Representation> Create(YamlReader* options, const StereoRig& rig, CameraSide side);
 
   std::string name() const override { return "ts"; }
+  YAML::Node OptionsYaml() const override { return options_.ToYaml(); }
   void AddEvents(const EventView& events) override;
   std::shared_ptr<const TrackingImage> Build(int64_t t_ns) override;
   std::vector<float> BuildPositive(int64_t t_ns) override;

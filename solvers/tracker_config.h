@@ -91,7 +91,7 @@ struct TrackerConfig {
   // Creates both representations once to validate their blocks; throws Error.
   void ValidateRepresentations(const StereoRig& rig) const;
   // Effective configuration: defaults filled for every block but the
-  // representations (as given; their defaults live in representations/).
+  // representations (as given here; Odometry::EffectiveConfig fills them).
   YAML::Node ToYaml() const;
 };
 

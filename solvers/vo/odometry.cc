@@ -39,7 +39,8 @@ Odometry::Odometry(const Sequence& seq, const TrackerConfig& config, const Odome
     if (!options_.reinit.empty()) p.reinit = options_.reinit;
     std::string why;
     if (!p.Check(&why)) throw Error(config_.file + ": " + why);
-    if (!p.ResolveReinit(map_source_name_, map_source_->uses_ground_truth(), &reinit_, &why)) throw Error(why);
+    if (!p.ResolveReinit(map_source_name_, map_source_->uses_ground_truth(), &reinit_, &why))
+      throw Error(why);
   }
   if (map_source_->needs_right_events()) {
     if (!seq_.has_right())
@@ -69,6 +70,13 @@ Odometry::~Odometry() = default;
 YAML::Node Odometry::EffectiveConfig() const {
   YAML::Node n = config_.ToYaml();
   n["estimator"] = estimator_->ToYaml();
+  n["representations"]["ts"] = ts_->OptionsYaml();
+  {  // the EM block even when this run does not feed an EM
+    YamlReader r = config_.RepresentationReader("em");
+    n["representations"]["em"] = CreateRepresentation("em", &r, rig_, CameraSide::kLeft)->OptionsYaml();
+  }
+  if (const YAML::Node m = map_source_->ToYaml(); m.IsMap())
+    n[FindMapSource(map_source_name_)->config_block] = m;
   n["pipeline"]["map"] = map_source_name_;
   n["pipeline"]["reinit"] = ReinitModeName(reinit_);
   return n;
