@@ -11,6 +11,7 @@
 #include "apps/command.h"
 #include "apps/common_flags.h"
 #include "core/io/tum.h"
+#include "core/sim/simulator.h"
 #include "solvers/study/plots.h"
 #include "solvers/study/process.h"
 #include "solvers/study/sweep_runner.h"
@@ -157,9 +158,12 @@ int RunSweepCommand(const std::vector<std::string>& args) {
   opts.progress = true;
   if (FLAGS_tracker.empty()) {
     opts.tracker_command = {SelfPath(), "track"};
-    opts.validate_config = [](const std::string& yaml, const std::string& where) {
+    // Validates every variant before any process starts, and makes the job
+    // keys from the effective configs (see SweepConfig::canonicalize_config).
+    config.canonicalize_config = [](const std::string& yaml, const std::string& where) {
       try {
-        TrackerConfig::FromString(yaml, where);
+        const StereoRig rig = sim::SimulatorOptions().Rig();
+        return ToYamlString(TrackerConfig::FromString(yaml, where).EffectiveYaml(rig)) + "\n";
       } catch (const Error& e) {
         throw Error(std::string("sweep config: ") + e.what());
       }
@@ -171,12 +175,6 @@ int RunSweepCommand(const std::vector<std::string>& args) {
   if (!opts.Check(&why)) return Fail("sweep", why);
 
   if (FLAGS_emit_jobs) {
-    if (opts.validate_config) {
-      std::string last;
-      for (const SweepJob& j : ExpandJobs(config))
-        if (j.effective_config != last)
-          opts.validate_config(last = j.effective_config, "variant '" + j.column + "'");
-    }
     std::vector<std::string> cmd = {SelfPath(), "sweep", "--config", fs::absolute(config.file).string(),
                                     "--out",    out_dir};
     if (FLAGS_trials > 0) cmd.insert(cmd.end(), {"--trials", std::to_string(FLAGS_trials)});

@@ -164,4 +164,13 @@ YAML::Node TrackerConfig::ToYaml() const {
   return n;
 }
 
+YAML::Node TrackerConfig::EffectiveYaml(const StereoRig& rig) const {
+  YAML::Node n = ToYaml();
+  for (const char* which : {"ts", "em"}) {
+    YamlReader r = RepresentationReader(which);
+    n["representations"][which] = CreateRepresentation(which, &r, rig, CameraSide::kLeft)->OptionsYaml();
+  }
+  return n;
+}
+
 }  // namespace evtrack

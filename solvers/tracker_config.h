@@ -93,6 +93,10 @@ struct TrackerConfig {
   // Effective configuration: defaults filled for every block but the
   // representations (as given here; Odometry::EffectiveConfig fills them).
   YAML::Node ToYaml() const;
+  // ToYaml() with the representation blocks filled too (each created once on
+  // `rig`; their options do not depend on it): every key with its value, in a
+  // fixed order. Throws Error naming the key for a bad block.
+  YAML::Node EffectiveYaml(const StereoRig& rig) const;
 };
 
 }  // namespace evtrack

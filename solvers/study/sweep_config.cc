@@ -1,6 +1,7 @@
 #include "solvers/study/sweep_config.h"
 
 #include <cmath>
+#include <map>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -264,6 +265,7 @@ std::string FormatNumberLabel(double v) {
 
 std::vector<SweepJob> ExpandJobs(const SweepConfig& c) {
   std::vector<SweepJob> jobs;
+  std::map<std::string, std::string> canonical;  // merged text -> canonical text
   for (const SweepSequence& s : c.sequences) {
     for (const SweepVariant& v : c.variants) {
       YAML::Node base;
@@ -287,8 +289,17 @@ std::vector<SweepJob> ExpandJobs(const SweepConfig& c) {
       for (const auto& [has_lambda, lambda] : lambdas) {
         YAML::Node cfg = YAML::Clone(base);
         if (has_lambda) SetYamlPath(cfg, c.lambda_key, YAML::Node(lambda), c.file + ": key 'lambda_key'");
-        const std::string text = ToYamlString(cfg) + "\n";
         const std::string column = has_lambda ? v.name + "@lambda=" + FormatNumberLabel(lambda) : v.name;
+        std::string text = ToYamlString(cfg) + "\n";
+        if (c.canonicalize_config) {
+          auto it = canonical.find(text);
+          if (it == canonical.end())
+            it = canonical
+                     .emplace(text, c.canonicalize_config(text, c.file + ": variant '" + column +
+                                                                    "' (effective tracker config)"))
+                     .first;
+          text = it->second;
+        }
         for (int k = 0; k < c.trials; ++k) {
           SweepJob j;
           j.index = jobs.size();

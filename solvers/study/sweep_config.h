@@ -31,6 +31,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,14 @@ struct SweepConfig {
   std::vector<double> snapshot_at_s;
   double failed_lost_fraction = 0.1;
   TrajectoryEvalOptions eval;
+  // Optional (set by `evtrack sweep` for its own tracker, not read from the
+  // YAML): the canonical text of a variant's effective tracker config (every
+  // default filled in, keys in a fixed order; throws Error naming the key of
+  // a bad config). When set, each job's config.yaml and key are made from it,
+  // so a sweep resumes its finished runs across changes of form only (key
+  // order, comments, a default written out or left implicit) and reruns
+  // them when a value that matters changed. Empty: the YAML text as merged.
+  std::function<std::string(const std::string& yaml_text, const std::string& where)> canonicalize_config;
 
   // Reads and validates; relative config paths are tried against the
   // sweep file's folder, the working directory, then each of search_roots.

@@ -281,23 +281,12 @@ Status WriteSweepJson(const SweepConfig& c, const std::string& out_dir, size_t j
   return WriteFileAtomic(out_dir + "/sweep.json", j.dump(2) + "\n");
 }
 
-void ValidateConfigs(const SweepRunOptions& o, const std::vector<SweepJob>& jobs) {
-  if (!o.validate_config) return;
-  std::string last;
-  for (const SweepJob& j : jobs) {
-    if (j.effective_config == last) continue;
-    last = j.effective_config;
-    o.validate_config(j.effective_config, "variant '" + j.column + "' (effective tracker config)");
-  }
-}
-
 }  // namespace
 
 Status RunSweep(const SweepConfig& c, const SweepRunOptions& o, SweepSummary* summary) {
   std::string why;
   if (!o.Check(&why)) return Status::Error(why);
   const std::vector<SweepJob> jobs = ExpandJobs(c);
-  ValidateConfigs(o, jobs);
   EVTRACK_RETURN_IF_ERROR(WriteSweepJson(c, o.out_dir, jobs.size()));
   SweepSummary sum;
   sum.total = jobs.size();
@@ -404,7 +393,6 @@ Status RunSingleJob(const SweepConfig& c, const SweepRunOptions& o, size_t job_i
                          std::to_string(jobs.size()) + " jobs (0.." + std::to_string(jobs.size() - 1) + ")");
   const SweepJob& j = jobs[job_index];
   if (IsJobDone(o.out_dir, j, result)) return Status::Ok();
-  ValidateConfigs(o, {j});
   GtCache gts;
   const Trajectory* gt;
   EVTRACK_RETURN_IF_ERROR(GroundTruthFor(c, o, j, &gts, &gt));

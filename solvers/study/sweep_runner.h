@@ -48,9 +48,6 @@ struct SweepRunOptions {
   int jobs = 1;
   std::vector<std::string> tracker_command = {"evtrack", "track"};
   bool progress = true;  // bar on a terminal, else one line per finished run on stderr
-  // Optional: validates an effective tracker config before any process starts
-  // (throws Error naming the key). Empty: the tracker validates it.
-  std::function<void(const std::string& yaml_text, const std::string& where)> validate_config;
   GroundTruthLoader load_groundtruth = DefaultGroundTruthLoader;
   bool Check(std::string* why) const;
 };

@@ -68,13 +68,9 @@ Odometry::Odometry(const Sequence& seq, const TrackerConfig& config, const Odome
 Odometry::~Odometry() = default;
 
 YAML::Node Odometry::EffectiveConfig() const {
-  YAML::Node n = config_.ToYaml();
+  YAML::Node n = config_.EffectiveYaml(rig_);
   n["estimator"] = estimator_->ToYaml();
   n["representations"]["ts"] = ts_->OptionsYaml();
-  {  // the EM block even when this run does not feed an EM
-    YamlReader r = config_.RepresentationReader("em");
-    n["representations"]["em"] = CreateRepresentation("em", &r, rig_, CameraSide::kLeft)->OptionsYaml();
-  }
   if (const YAML::Node m = map_source_->ToYaml(); m.IsMap())
     n[FindMapSource(map_source_name_)->config_block] = m;
   n["pipeline"]["map"] = map_source_name_;

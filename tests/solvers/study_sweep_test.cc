@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <regex>
 
+#include "core/sim/simulator.h"
 #include "solvers/study/sweep_runner.h"
 #include "solvers/study/tables.h"
+#include "solvers/tracker_config.h"
 #include "study_test_util.h"
 
 namespace evtrack {
@@ -86,6 +88,54 @@ TEST(StudySweep, ExpandsTheMatrixWithOverridesAndLambdaAxis) {
   EXPECT_NE(jobs[2].key, jobs[4].key);
   // Same config, same keys (resume depends on it).
   EXPECT_EQ(ExpandJobs(c)[3].key, jobs[3].key);
+}
+
+// With evtrack's own canonical form (what `evtrack sweep` sets), a config that
+// differs only in form (key order, a default written out) gives the same job
+// key and config.yaml; a changed value gives another key; a bad key is an
+// error naming the variant and the key before anything runs.
+TEST(StudySweep, JobKeysComeFromTheEffectiveTrackerConfig) {
+  const Fixture f = MakeFixture("canonical");
+  WriteText(f.dir + "/t1.yaml", "name: x\npolicy: {name: ts}\ntracker: {max_points: 2000}\n");
+  WriteText(f.dir + "/t2.yaml",
+            "tracker: {max_points: 2000, loss: huber}\npolicy: {name: ts}\nname: x\n"
+            "representations: {ts: {}}\n");
+  WriteText(f.dir + "/t3.yaml", "name: x\npolicy: {name: ts}\ntracker: {max_points: 1500}\n");
+  WriteText(f.dir + "/t4.yaml", "name: x\npolicy: {name: ts}\ntracker: {max_pointz: 1500}\n");
+  const auto canonical = [](const std::string& yaml, const std::string& where) {
+    return ToYamlString(
+               TrackerConfig::FromString(yaml, where).EffectiveYaml(sim::SimulatorOptions().Rig())) +
+           "\n";
+  };
+  SweepConfig c = TinyConfig(f,
+                             "  - {name: T1, config: t1.yaml}\n  - {name: T2, config: t2.yaml}\n"
+                             "  - {name: T3, config: t3.yaml}\n");
+  c.canonicalize_config = canonical;
+  const std::vector<SweepJob> jobs = ExpandJobs(c);
+  ASSERT_EQ(jobs.size(), 6u);  // 3 variants x 2 trials
+  ASSERT_EQ(jobs[0].column, "T1");
+  ASSERT_EQ(jobs[2].column, "T2");
+  ASSERT_EQ(jobs[4].column, "T3");
+  // The column is not part of the key; form does not matter, values do.
+  EXPECT_EQ(jobs[0].effective_config, jobs[2].effective_config);
+  EXPECT_EQ(jobs[0].key, jobs[2].key);
+  EXPECT_NE(jobs[0].key, jobs[4].key);
+  // Every default is written out (a key the files never mention).
+  EXPECT_THAT(jobs[0].effective_config, HasSubstr("decay_s"));
+  // Without the canonical form the raw merged texts differ.
+  c.canonicalize_config = nullptr;
+  const std::vector<SweepJob> raw = ExpandJobs(c);
+  EXPECT_NE(raw[0].key, raw[2].key);
+
+  SweepConfig bad = TinyConfig(f, "  - {name: T4, config: t4.yaml}\n");
+  bad.canonicalize_config = canonical;
+  try {
+    ExpandJobs(bad);
+    FAIL() << "a misspelt key was accepted";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("variant 'T4'"));
+    EXPECT_THAT(e.what(), HasSubstr("max_pointz"));
+  }
 }
 
 TEST(StudySweep, TrialsVaryTrackerSeedAndOptionallySequenceSeedInTheTrackCommand) {
