@@ -64,6 +64,18 @@ std::string ConfigPath(const std::string& out_dir) {
   return "";
 }
 
+// False when DIR/sweep.json records a sweep whose job keys were made from the
+// merged YAML text (a --tracker other than evtrack's): --collect / --job
+// without --config then use the same keys.
+bool RecordedCanonicalConfigs(const std::string& out_dir) {
+  if (!FLAGS_config.empty()) return true;
+  std::string text;
+  if (!ReadTextFile(out_dir + "/sweep.json", &text).ok()) return true;
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  return !(j.is_object() && j.contains("canonical_configs") && j["canonical_configs"].is_boolean() &&
+           !j["canonical_configs"].get<bool>());
+}
+
 int Report(const SweepConfig& config, const std::string& out_dir, const SweepRunOptions& opts,
            const SweepSummary* summary) {
   std::vector<StudyRun> results;
@@ -156,8 +168,9 @@ int RunSweepCommand(const std::vector<std::string>& args) {
   opts.out_dir = out_dir;
   opts.jobs = FLAGS_jobs;
   opts.progress = true;
-  if (FLAGS_tracker.empty()) {
-    opts.tracker_command = {SelfPath(), "track"};
+  opts.tracker_command =
+      FLAGS_tracker.empty() ? std::vector<std::string>{SelfPath(), "track"} : SplitSpaces(FLAGS_tracker);
+  if (FLAGS_tracker.empty() && RecordedCanonicalConfigs(out_dir)) {
     // Validates every variant before any process starts, and makes the job
     // keys from the effective configs (see SweepConfig::canonicalize_config).
     config.canonicalize_config = [](const std::string& yaml, const std::string& where) {
@@ -168,8 +181,6 @@ int RunSweepCommand(const std::vector<std::string>& args) {
         throw Error(std::string("sweep config: ") + e.what());
       }
     };
-  } else {
-    opts.tracker_command = SplitSpaces(FLAGS_tracker);
   }
   std::string why;
   if (!opts.Check(&why)) return Fail("sweep", why);

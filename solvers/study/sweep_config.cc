@@ -1,11 +1,11 @@
 #include "solvers/study/sweep_config.h"
 
 #include <cmath>
-#include <map>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 

@@ -277,7 +277,11 @@ Status WriteSweepJson(const SweepConfig& c, const std::string& out_dir, size_t j
   const std::time_t now = std::time(nullptr);
   char when[64];
   std::strftime(when, sizeof(when), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  nlohmann::json j = {{"name", c.name}, {"config", c.file}, {"jobs", jobs}, {"updated", when}};
+  nlohmann::json j = {{"name", c.name},
+                      {"config", c.file},
+                      {"jobs", jobs},
+                      {"canonical_configs", static_cast<bool>(c.canonicalize_config)},
+                      {"updated", when}};
   return WriteFileAtomic(out_dir + "/sweep.json", j.dump(2) + "\n");
 }
 

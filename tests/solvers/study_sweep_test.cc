@@ -103,8 +103,7 @@ TEST(StudySweep, JobKeysComeFromTheEffectiveTrackerConfig) {
   WriteText(f.dir + "/t3.yaml", "name: x\npolicy: {name: ts}\ntracker: {max_points: 1500}\n");
   WriteText(f.dir + "/t4.yaml", "name: x\npolicy: {name: ts}\ntracker: {max_pointz: 1500}\n");
   const auto canonical = [](const std::string& yaml, const std::string& where) {
-    return ToYamlString(
-               TrackerConfig::FromString(yaml, where).EffectiveYaml(sim::SimulatorOptions().Rig())) +
+    return ToYamlString(TrackerConfig::FromString(yaml, where).EffectiveYaml(sim::SimulatorOptions().Rig())) +
            "\n";
   };
   SweepConfig c = TinyConfig(f,
