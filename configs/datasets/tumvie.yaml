@@ -7,12 +7,16 @@
 # where both calibrationA and calibrationB lie there, name the one of the
 # sequence here, e.g.
 #   calibration: {source: file, file: /data/tumvie/camera-calibrationA.json}
-# Ground truth (mocap): a TUM file (t tx ty tz qx qy qz qw, seconds on the
-# events' clock) with groundtruth.file; T_gt_leftcam maps the mocap body to
-# the left event camera.
+# Ground truth (mocap): the sequence's mocap_data.txt (t tx ty tz qx qy qz qw,
+# t in microseconds on the events' clock) with groundtruth.file, e.g.
+#   groundtruth: {file: /data/tumvie/mocap-desk/mocap_data.txt, stamp_unit: us}
+# (stamp_unit us is set below); T_gt_leftcam maps the mocap body to the left
+# event camera.
 name: tumvie
 calibration:
   source: auto
+groundtruth:
+  stamp_unit: us
 sensor:
   width: 1280
   height: 720

@@ -544,7 +544,7 @@ Status OpenAedat4Sequence(const std::string& path, const DatasetConfig& config,
   }
   if (seq->right_ < 0) seq->rig_.has_right = false;
   if (!config.groundtruth_file.empty()) {
-    EVTRACK_RETURN_IF_ERROR(ReadTum(config.groundtruth_file, &seq->gt_, true));
+    EVTRACK_RETURN_IF_ERROR(ReadConfigGroundtruth(config, config.groundtruth_file, &seq->gt_));
     ApplyGroundtruthConfig(config, &seq->gt_);
   }
   *out = std::move(seq);

@@ -1,8 +1,10 @@
 #include "core/io/dataset_config.h"
 
 #include <cmath>
+#include <utility>
 
 #include "core/io/calib_readers.h"
+#include "core/io/tum.h"
 #include "core/time.h"
 #include "core/trajectory.h"
 
@@ -59,6 +61,19 @@ void DatasetConfig::Read(YamlReader& r) {
       g.Get("time_offset_s", &text);
       if (!ParseSecToNs(text, &groundtruth_time_offset_ns))
         g.Fail("time_offset_s", "expected a number of seconds, got '" + text + "'");
+    }
+    std::string unit;
+    g.Get("stamp_unit", &unit);
+    if (!unit.empty()) {
+      const std::pair<const char*, int64_t> units[] = {
+          {"s", kNsPerSec}, {"ms", kNsPerMs}, {"us", kNsPerUs}, {"ns", 1}};
+      bool known = false;
+      for (const auto& u : units)
+        if (unit == u.first) {
+          groundtruth_ns_per_stamp_unit = u.second;
+          known = true;
+        }
+      if (!known) g.Fail("stamp_unit", "expected s, ms, us or ns, got '" + unit + "'");
     }
     std::vector<double> T;
     g.Get("T_gt_leftcam", &T);
@@ -147,6 +162,10 @@ Status ConfigCalibration(const DatasetConfig& c, StereoRig* rig, bool* found) {
     *found = true;
   }
   return Status::Ok();
+}
+
+Status ReadConfigGroundtruth(const DatasetConfig& config, const std::string& path, Trajectory* traj) {
+  return ReadTum(path, traj, /*allow_unsorted=*/true, config.groundtruth_ns_per_stamp_unit);
 }
 
 void ApplyGroundtruthConfig(const DatasetConfig& config, Trajectory* traj) {

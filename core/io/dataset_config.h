@@ -24,6 +24,8 @@
 //     file: ""          # a TUM file replacing the format's own ground truth
 //     time_offset_s: 0  # added to ground-truth stamps (onto the event clock);
 //                       # exact to the ns, |offset| <= 4e9 s (Unix time fits)
+//     stamp_unit: s     # unit of the file's first column: s | ms | us | ns
+//                       # (TUM-VIE's mocap_data.txt: us)
 //     T_gt_leftcam: []  # 16 numbers row-major: T_world_leftcam = T_world_gt * T_gt_leftcam
 //   sensor:
 //     width: 0          # resolution for formats that do not store it (ECD:
@@ -59,6 +61,7 @@ struct DatasetConfig {
   // groundtruth.time_offset_s, parsed exactly (9 decimals kept, so that a
   // Unix-time offset onto a sensor clock starting at 0 keeps nanoseconds).
   int64_t groundtruth_time_offset_ns = 0;
+  int64_t groundtruth_ns_per_stamp_unit = 1000000000LL;  // groundtruth.stamp_unit
   SE3 T_gt_leftcam;
 
   int sensor_width = 0;
@@ -80,6 +83,8 @@ Status ConfigCalibration(const DatasetConfig& config, StereoRig* rig, bool* foun
 
 // Ground truth adjusted by the config: stamps + offset, T * T_gt_leftcam.
 class Trajectory;
+// Reads `path` (a TUM file; groundtruth.file) with the config's stamp unit.
+Status ReadConfigGroundtruth(const DatasetConfig& config, const std::string& path, Trajectory* traj);
 void ApplyGroundtruthConfig(const DatasetConfig& config, Trajectory* traj);
 
 }  // namespace evtrack

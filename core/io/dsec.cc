@@ -151,7 +151,7 @@ Status OpenDsecSequence(const std::string& path, const DatasetConfig& config,
   }
   if (seq->right_path_.empty()) seq->rig_.has_right = false;
   if (!config.groundtruth_file.empty()) {
-    EVTRACK_RETURN_IF_ERROR(ReadTum(config.groundtruth_file, &seq->gt_, true));
+    EVTRACK_RETURN_IF_ERROR(ReadConfigGroundtruth(config, config.groundtruth_file, &seq->gt_));
     ApplyGroundtruthConfig(config, &seq->gt_);
   }
   *out = std::move(seq);

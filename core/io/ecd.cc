@@ -393,7 +393,10 @@ Status OpenEcdSequence(const std::string& dir, const DatasetConfig& config, std:
   const std::string gt =
       !config.groundtruth_file.empty() ? config.groundtruth_file : Join(dir, "groundtruth.txt");
   if (IsFile(gt)) {
-    EVTRACK_RETURN_IF_ERROR(ReadTum(gt, &seq->gt_));
+    // The folder's own groundtruth.txt is in seconds and sorted; a config's
+    // file takes the config's stamp unit.
+    EVTRACK_RETURN_IF_ERROR(config.groundtruth_file.empty() ? ReadTum(gt, &seq->gt_)
+                                                            : ReadConfigGroundtruth(config, gt, &seq->gt_));
     ApplyGroundtruthConfig(config, &seq->gt_);
   }
   if (empty && !seq->gt_.empty()) {

@@ -88,7 +88,7 @@ Status Finish(EventH5Sequence* seq, const DatasetConfig& config, bool calibrated
   }
   if (seq->right_path_.empty()) seq->rig_.has_right = false;
   if (!config.groundtruth_file.empty()) {
-    EVTRACK_RETURN_IF_ERROR(ReadTum(config.groundtruth_file, &seq->gt_, true));
+    EVTRACK_RETURN_IF_ERROR(ReadConfigGroundtruth(config, config.groundtruth_file, &seq->gt_));
     ApplyGroundtruthConfig(config, &seq->gt_);
   }
   return Status::Ok();

@@ -333,7 +333,7 @@ Status OpenMvsecSequence(const std::string& path, const DatasetConfig& config,
     EVTRACK_RETURN_IF_ERROR(left->TimeOfRow(left->size() - 1, &seq->t1_));
   }
   if (!config.groundtruth_file.empty()) {
-    EVTRACK_RETURN_IF_ERROR(ReadTum(config.groundtruth_file, &seq->gt_, true));
+    EVTRACK_RETURN_IF_ERROR(ReadConfigGroundtruth(config, config.groundtruth_file, &seq->gt_));
   }
   const std::string gt_path = MvsecGroundTruthPath(path);
   if (!gt_path.empty() && IsFile(gt_path)) {

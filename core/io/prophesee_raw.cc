@@ -461,7 +461,7 @@ Status OpenPropheseeRawSequence(const std::string& path, const DatasetConfig& co
     seq->name_ += " (uncalibrated)";
   }
   if (!config.groundtruth_file.empty()) {
-    EVTRACK_RETURN_IF_ERROR(ReadTum(config.groundtruth_file, &seq->gt_, true));
+    EVTRACK_RETURN_IF_ERROR(ReadConfigGroundtruth(config, config.groundtruth_file, &seq->gt_));
     ApplyGroundtruthConfig(config, &seq->gt_);
   }
   *out = std::move(seq);

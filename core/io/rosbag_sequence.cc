@@ -303,7 +303,7 @@ class BagSequence : public Sequence {
 
     // Ground truth.
     if (!config.groundtruth_file.empty()) {
-      EVTRACK_RETURN_IF_ERROR(ReadTum(config.groundtruth_file, &seq->gt_, /*allow_unsorted=*/true));
+      EVTRACK_RETURN_IF_ERROR(ReadConfigGroundtruth(config, config.groundtruth_file, &seq->gt_));
     } else {
       std::string gt_topic = config.groundtruth_topic;
       if (gt_topic.empty()) {

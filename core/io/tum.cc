@@ -1,5 +1,6 @@
 #include "core/io/tum.h"
 
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -23,9 +24,42 @@ bool ParseDouble(const std::string& s, double* v) {
   *v = std::strtod(s.c_str(), &end);
   return end == s.c_str() + s.size() && std::isfinite(*v);
 }
+// A decimal number of `ns_per_unit` units -> ns, exactly (rounded to the ns
+// past the unit's digits); false if it is not a plain decimal or overflows.
+bool ParseStampToNs(const std::string& s, int64_t ns_per_unit, int64_t* t_ns) {
+  if (ns_per_unit == kNsPerSec) return ParseSecToNs(s, t_ns);
+  size_t k = 0;
+  const bool neg = !s.empty() && s[0] == '-';
+  if (!s.empty() && (s[0] == '-' || s[0] == '+')) ++k;
+  int64_t whole = 0;
+  bool digits = false;
+  for (; k < s.size() && s[k] >= '0' && s[k] <= '9'; ++k, digits = true) {
+    if (whole > (INT64_MAX / ns_per_unit - 9) / 10) return false;
+    whole = whole * 10 + (s[k] - '0');
+  }
+  int64_t frac_ns = 0;
+  if (k < s.size() && s[k] == '.') {
+    int64_t scale = ns_per_unit;  // ns of the current decimal place * 10
+    bool round_up = false, first_dropped = true;
+    for (++k; k < s.size() && s[k] >= '0' && s[k] <= '9'; ++k, digits = true) {
+      if (scale >= 10) {
+        scale /= 10;
+        frac_ns += (s[k] - '0') * scale;
+      } else if (first_dropped) {
+        round_up = s[k] >= '5';
+        first_dropped = false;
+      }
+    }
+    if (round_up) ++frac_ns;
+  }
+  if (!digits || k != s.size()) return false;
+  const int64_t v = whole * ns_per_unit + frac_ns;
+  *t_ns = neg ? -v : v;
+  return true;
+}
 }  // namespace
 
-Status ReadTum(const std::string& path, Trajectory* traj, bool allow_unsorted) {
+Status ReadTum(const std::string& path, Trajectory* traj, bool allow_unsorted, int64_t ns_per_stamp_unit) {
   std::ifstream f(path);
   if (!f) return Status::Error(path + ": cannot open file");
   Trajectory out;
@@ -44,7 +78,8 @@ Status ReadTum(const std::string& path, Trajectory* traj, bool allow_unsorted) {
       return Status::Error(where + "expected 8 columns (t tx ty tz qx qy qz qw), got " +
                            std::to_string(fields.size()));
     int64_t t_ns;
-    if (!ParseSecToNs(fields[0], &t_ns)) return Status::Error(where + "bad timestamp '" + fields[0] + "'");
+    if (!ParseStampToNs(fields[0], ns_per_stamp_unit, &t_ns))
+      return Status::Error(where + "bad timestamp '" + fields[0] + "'");
     double v[7];
     for (int i = 0; i < 7; ++i)
       if (!ParseDouble(fields[i + 1], &v[i]))

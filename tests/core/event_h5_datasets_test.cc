@@ -270,6 +270,37 @@ TEST(Tumvie, StereoWithBasaltCalibrationFoundNextToTheFiles) {
   ExpectSameEvents(*seq, CameraSide::kRight, right);
 }
 
+TEST(Tumvie, MocapGroundTruthInMicroseconds) {
+  Events left, right;
+  const std::string dir = Dir("tumvie_mocap");
+  const std::string path = WriteTumvie(dir, &left, &right, "kb4");
+  // mocap_data.txt as TUM-VIE ships it: microsecond stamps, a '#' header.
+  std::ofstream(dir + "/mocap_data.txt") << "# timestamp[us] tx ty tz qx qy qz qw\n"
+                                         << "10.5 0 0 0 0 0 0 1\n18.0005 1 0 0 0 0 0 1\n"
+                                         << "1637000000123456 2 0 0 0 0 0 1\n";
+  std::ofstream(dir + "/d.yaml") << "groundtruth: {file: mocap_data.txt, stamp_unit: us}\n";
+  SequenceOpenOptions o;
+  o.dataset_config = dir + "/d.yaml";
+  std::unique_ptr<Sequence> seq;
+  Status s = OpenSequence(path, o, &seq);
+  ASSERT_TRUE(s.ok()) << s.message();
+  const Trajectory* gt = seq->groundtruth();
+  ASSERT_NE(gt, nullptr);
+  ASSERT_EQ(gt->size(), 3u);
+  EXPECT_EQ(gt->poses()[0].t_ns, 10500);
+  EXPECT_EQ(gt->poses()[1].t_ns, 18001);  // 18.0005 us: rounded to the ns
+  EXPECT_EQ(gt->poses()[2].t_ns, 1637000000123456000LL);
+  std::ofstream(dir + "/d.yaml") << "groundtruth: {file: mocap_data.txt, stamp_unit: usec}\n";
+  s = OpenSequence(path, o, &seq);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("stamp_unit"), std::string::npos) << s.message();
+  // Seconds (the default) cannot hold epoch microseconds: the line is named.
+  std::ofstream(dir + "/d.yaml") << "groundtruth: {file: mocap_data.txt}\n";
+  s = OpenSequence(path, o, &seq);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("mocap_data.txt:4: bad timestamp"), std::string::npos) << s.message();
+}
+
 TEST(Tumvie, BadCalibrationNamesTheKey) {
   Events left, right;
   const std::string path = WriteTumvie(Dir("tumvie_bad"), &left, &right, "ds");
