@@ -148,28 +148,55 @@ void DepthFrame::Clean(double max_variance, int min_age, double inv_min, double 
 }
 
 void DepthFrame::Regularize(int radius, int min_neighbours, int min_close) {
+  // Structure of arrays, sigma computed once per point (not per pair).
+  const size_t n = points_.size();
+  std::vector<double> mean(n), s2(n), nu(n), sigma(n);
+  for (size_t i = 0; i < n; ++i) {
+    mean[i] = points_[i].belief.mean;
+    s2[i] = points_[i].belief.scale2;
+    nu[i] = points_[i].belief.nu;
+    sigma[i] = std::sqrt(points_[i].variance());
+  }
   std::vector<DepthEstimate> out;
-  out.reserve(points_.size());
-  std::vector<const DepthEstimate*> close;
-  for (const DepthEstimate& e : points_) {
+  out.reserve(n);
+  std::vector<int32_t> close;
+  for (size_t i = 0; i < n; ++i) {
+    const DepthEstimate& e = points_[i];
     const int col = static_cast<int>(std::lround(e.x.x())), row = static_cast<int>(std::lround(e.x.y()));
+    const int c0 = std::max(0, col - radius), c1 = std::min(cam_.width - 1, col + radius);
+    const double mu = mean[i], two_sigma = 2.0 * sigma[i];
     int neighbours = 0;
     close.clear();
-    const double var = e.variance();
     for (int r = std::max(0, row - radius); r <= std::min(cam_.height - 1, row + radius); ++r) {
-      for (int c = std::max(0, col - radius); c <= std::min(cam_.width - 1, col + radius); ++c) {
-        const int32_t k = index_[static_cast<size_t>(r) * cam_.width + c];
+      const int32_t* idx = &index_[static_cast<size_t>(r) * cam_.width];
+      for (int c = c0; c <= c1; ++c) {
+        const int32_t k = idx[c];
         if (k < 0) continue;
         ++neighbours;
-        const DepthEstimate& n = points_[k];
-        if (StudentTCompatible(e.belief.mean, var, n.belief.mean, n.variance())) close.push_back(&n);
+        const double d = std::abs(mu - mean[k]);
+        if (d < two_sigma || d < 2.0 * sigma[k]) close.push_back(k);
       }
     }
     if (neighbours <= min_neighbours || static_cast<int>(close.size()) <= min_close) continue;
-    StudentTBelief post = close[0]->belief;
-    for (size_t i = 1; i < close.size(); ++i) post = FuseStudentT(post, close[i]->belief);
+    // ESVO's chain over the close neighbours (in scan order): the Student-t
+    // update of FuseStudentT but with nu = min(nu_prior, nu_obs), no + 1.
+    // One division per step on the dependent chain (1 / (nu + 1) changes
+    // only with nu).
+    double mu_p = mean[close[0]], s2_p = s2[close[0]], nu_p = nu[close[0]];
+    double inv_nu1 = 1.0 / (nu_p + 1.0);
+    for (size_t j = 1; j < close.size(); ++j) {
+      const int32_t k = close[j];
+      if (nu[k] < nu_p) {
+        nu_p = nu[k];
+        inv_nu1 = 1.0 / (nu_p + 1.0);
+      }
+      const double inv_s = 1.0 / (s2_p + s2[k]), d = mu_p - mean[k];
+      const double mu_new = (s2[k] * mu_p + s2_p * mean[k]) * inv_s;
+      s2_p = (nu_p + d * d * inv_s) * inv_nu1 * (s2_p * s2[k]) * inv_s;
+      mu_p = mu_new;
+    }
     DepthEstimate reg = e;
-    reg.belief.mean = post.mean;  // only the mean is regularised (as ESVO)
+    reg.belief.mean = mu_p;  // only the mean is regularised (as ESVO)
     out.push_back(reg);
   }
   std::fill(index_.begin(), index_.end(), -1);

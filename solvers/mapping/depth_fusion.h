@@ -76,8 +76,9 @@ class DepthFrame {
   void Clean(double max_variance, int min_age, double inv_min, double inv_max);
   // ESVO's regularisation: each estimate with more than min_neighbours
   // estimates within `radius` (Chebyshev, itself included), more than
-  // min_close of them compatible with it, takes the Student-t fusion of
-  // those; the others are removed.
+  // min_close of them compatible with it, takes the mean of the Student-t
+  // chain over those (as FuseStudentT, but nu = min of the two, without the
+  // + 1, as ESVO's DepthRegularization); the others are removed.
   void Regularize(int radius, int min_neighbours, int min_close);
 
   size_t size() const { return points_.size(); }

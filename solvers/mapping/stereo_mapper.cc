@@ -3,12 +3,12 @@
 #include <glog/logging.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <functional>
 #include <sstream>
 #include <thread>
 
+#include "core/cpu_time.h"
 #include "core/time.h"
 #include "costs/depth_residual.h"
 #include "solvers/mapping/block_matching.h"
@@ -20,9 +20,8 @@ namespace evtrack {
 
 namespace {
 
-double MsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
+// CPU ms of the calling thread since t0 (ThreadCpuMs()).
+double MsSince(double t0) { return ThreadCpuMs() - t0; }
 
 // fn(i) for i in [0, n) on `threads` threads, contiguous static blocks: the
 // work of each i must be independent (results go to per-i slots).
@@ -104,7 +103,7 @@ bool StereoMapper::PoseAt(const MapperInput& in, int64_t t_ns, SE3* T) const {
 }
 
 Status StereoMapper::Initialize(const MapperInput& in, SemiDenseMap* map, MapperTick* tick) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = ThreadCpuMs();
   tick->initialising = true;
   const int W = cam_.width, H = cam_.height;
   SgbmOptions so;
@@ -153,20 +152,24 @@ Status StereoMapper::Initialize(const MapperInput& in, SemiDenseMap* map, Mapper
        << "), at " << pixels << " rectified pixels, " << with_disparity << " of them with an SGBM disparity, "
        << tick->kept << " of those within inverse depth [" << options_.inv_depth_min << ", "
        << options_.inv_depth_max << "] 1/m";
-    if (pixels < options_.init_min_points)
-      os << " (too few events: the camera moves slowly or the scene has little texture; "
+    // The stage that lost the most points.
+    const int lost_events = options_.init_min_points - pixels;
+    const int lost_sgbm = pixels - with_disparity, lost_range = with_disparity - tick->kept;
+    if (lost_events >= lost_sgbm && lost_events >= lost_range)
+      os << " (too few events: the camera moves slowly or sees little texture; "
             "mapper.init_event_window_s widens the window)";
-    else if (with_disparity < options_.init_min_points)
-      os << " (SGBM found no disparity at most event pixels: time surfaces of the two cameras disagree)";
+    else if (lost_sgbm >= lost_range)
+      os << " (SGBM left " << lost_sgbm
+         << " event pixels without a disparity: little texture, or the two time surfaces disagree)";
     else
-      os << " (most disparities outside mapper.inv_depth_min/max)";
+      os << " (" << lost_range << " disparities outside mapper.inv_depth_min/max)";
     os << "; retrying at the next mapping tick";
     tick->message = os.str();
     tick->total_ms = MsSince(t0);
     return Status::Ok();
   }
-  const auto t1 = std::chrono::steady_clock::now();
-  frame_ = std::make_unique<DepthFrame>(cam_, in.T_world_ref);
+  const auto t1 = ThreadCpuMs();
+  frame_.emplace(cam_, in.T_world_ref);
   for (const DepthEstimate& e : set) frame_->InsertNaive(e);
   sets_.clear();
   sets_.push_back(std::move(set));
@@ -188,7 +191,7 @@ Status StereoMapper::Tick(const MapperInput& in, SemiDenseMap* map, MapperTick* 
     return Status::Error("stereo mapper: time surfaces do not have the rectified image size");
   if (!initialized_) return Initialize(in, map, tick);
 
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = ThreadCpuMs();
   const auto range =
       LatestWindow(in.recent_left, in.t_ns, SecToNs(options_.event_window_s), options_.events_per_tick);
   // The tick's events, newest first (as ESVO), optionally denoised.
@@ -239,7 +242,7 @@ Status StereoMapper::Tick(const MapperInput& in, SemiDenseMap* map, MapperTick* 
   });
   tick->match_ms = MsSince(t0);
 
-  const auto t1 = std::chrono::steady_clock::now();
+  const auto t1 = ThreadCpuMs();
   DepthResidualOptions ro;
   ro.patch_x = options_.patch_x;
   ro.patch_y = options_.patch_y;
@@ -285,7 +288,7 @@ Status StereoMapper::Tick(const MapperInput& in, SemiDenseMap* map, MapperTick* 
   tick->kept = static_cast<int>(set.size());
   tick->refine_ms = MsSince(t1);
 
-  const auto t2 = std::chrono::steady_clock::now();
+  const auto t2 = ThreadCpuMs();
   sets_.push_back(std::move(set));
   if (options_.fusion_strategy == "const_points") {
     size_t total = 0;
@@ -297,7 +300,7 @@ Status StereoMapper::Tick(const MapperInput& in, SemiDenseMap* map, MapperTick* 
   } else {
     while (static_cast<int>(sets_.size()) > options_.max_fusion_frames) sets_.pop_front();
   }
-  frame_ = std::make_unique<DepthFrame>(cam_, in.T_world_ref);
+  frame_.emplace(cam_, in.T_world_ref);
   for (auto it = sets_.rbegin(); it != sets_.rend(); ++it)
     for (const DepthEstimate& e : *it) tick->fusions += frame_->Fuse(e, options_.fusion_radius);
   if (static_cast<int>(sets_.size()) >= options_.max_fusion_frames)

@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,10 +63,13 @@ struct MapperTick {
   int fusions = 0;               // compatible fusions
   int map_points = 0;            // points in the fused frame
   double iterations_mean = 0.0;  // refinement iterations per refined event
+  // CPU time of the calling thread (with num_threads > 1 the workers' share
+  // of matching and refinement is not in it).
   double match_ms = 0.0, refine_ms = 0.0, fuse_ms = 0.0, total_ms = 0.0;
   std::string message;  // why nothing was published / init failed
 };
 
+// Copyable (a copy is an independent mapper in the same state).
 class StereoMapper {
  public:
   // CHECK-fails on invalid options (validate with Check()) or a rig without
@@ -80,7 +84,7 @@ class StereoMapper {
 
   const StereoMapperOptions& options() const { return options_; }
   // The fused frame of the last tick (null before the first).
-  const DepthFrame* frame() const { return frame_.get(); }
+  const DepthFrame* frame() const { return frame_ ? &*frame_ : nullptr; }
   // Disparity search bounds from the inverse-depth range.
   int min_disparity() const { return min_disp_; }
   int max_disparity() const { return max_disp_; }
@@ -98,7 +102,7 @@ class StereoMapper {
   int min_disp_ = 0, max_disp_ = 0;
   bool initialized_ = false;
   std::deque<std::vector<DepthEstimate>> sets_;
-  std::unique_ptr<DepthFrame> frame_;
+  std::optional<DepthFrame> frame_;
 };
 
 }  // namespace evtrack

@@ -1,7 +1,8 @@
 // One stereo-mapping tick (ESVO's mapper: 1000 events -> ZNCC block matching,
 // inverse-depth refinement, culling, fusion of the recent depth sets) on the
 // built-in simu_office_planar sequence at t = 1 s, in the steady state (the
-// mapper ran at 20 Hz with ground-truth poses up to there). Target: <= 10 ms
+// mapper ran at 20 Hz with ground-truth poses up to 0.95 s; every iteration
+// ticks a copy of that state). The counters split the tick's CPU time. Target: <= 10 ms
 // CPU on one core. Also the SGBM initialisation alone.
 //   build/bin/bench_mapper
 #include <benchmark/benchmark.h>
@@ -60,7 +61,7 @@ struct Fixture {
       in.recent_left = recent.All();
       gt.Interpolate(t, &in.T_world_ref);
       in.poses = &gt;
-      mapper->Tick(in, &map, &last);
+      if (t + dt <= t0 + SecToNs(1.0)) mapper->Tick(in, &map, &last);  // the last tick is the benchmark's
     }
   }
 };
@@ -75,11 +76,17 @@ void BM_MappingTick(benchmark::State& state) {
   MapperTick tick;
   double match = 0, refine = 0, fuse = 0;
   for (auto _ : state) {
-    f.mapper->Tick(f.in, &f.map, &tick);
+    // Every iteration ticks the same steady state (the mapper after 0.95 s),
+    // not a mapper that has fused the same events again and again.
+    state.PauseTiming();
+    StereoMapper m = *f.mapper;
+    SemiDenseMap map = f.map;
+    state.ResumeTiming();
+    m.Tick(f.in, &map, &tick);
     match += tick.match_ms;
     refine += tick.refine_ms;
     fuse += tick.fuse_ms;
-    benchmark::DoNotOptimize(f.map.points.data());
+    benchmark::DoNotOptimize(map.points.data());
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["events"] = tick.events;

@@ -148,7 +148,7 @@ TEST(StereoMapperSim, SameMapForAnyThreadCount) {
   }
 }
 
-TEST(StereoMapper, InitialisationWithoutEventsSaysWhy) {
+TEST(StereoMapper, InitialisationFailureSaysWhichStageFellShort) {
   const StereoRig rig = StereoRig::Rectified(346, 260, 200.0, 173.0, 130.0, 0.15);
   StereoMapper mapper(StereoMapperOptions(), rig);
   TrackingImage L(346, 260, std::vector<float>(346 * 260, 0.0f), {}, 0),
@@ -167,6 +167,22 @@ TEST(StereoMapper, InitialisationWithoutEventsSaysWhy) {
   EXPECT_FALSE(tick.published);
   EXPECT_EQ(map.size(), 3u);
   EXPECT_NE(tick.message.find("SGBM gave 0 points < mapper.init_min_points 500"), std::string::npos)
+      << tick.message;
+  EXPECT_NE(tick.message.find("0 left events in the last 0.002 s"), std::string::npos) << tick.message;
+  EXPECT_NE(tick.message.find("too few events"), std::string::npos) << tick.message;
+  // 800 events at distinct pixels in the window, but flat time surfaces:
+  // SGBM gives disparity 0 (infinitely far, outside the inverse-depth range)
+  // where it gives any, and the message says so.
+  EventStream many;
+  for (int k = 0; k < 800; ++k)
+    many.Append(static_cast<uint16_t>(20 + (k % 40) * 7), static_cast<uint16_t>(20 + (k / 40) * 10),
+                in.t_ns - 1000 * (800 - k), 1);
+  in.recent_left = many.All();
+  ASSERT_TRUE(mapper.Tick(in, &map, &tick).ok());
+  EXPECT_FALSE(mapper.initialized());
+  EXPECT_NE(tick.message.find("800 left events"), std::string::npos) << tick.message;
+  EXPECT_NE(tick.message.find("at 800 rectified pixels"), std::string::npos) << tick.message;
+  EXPECT_NE(tick.message.find("disparities outside mapper.inv_depth_min/max"), std::string::npos)
       << tick.message;
   // Wrong image size: an error, not a crash.
   TrackingImage small(10, 10, std::vector<float>(100, 0.0f), {}, 0);
