@@ -3,6 +3,7 @@
 #include <ceres/sized_cost_function.h>
 #include <glog/logging.h>
 
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -36,6 +37,26 @@ inline bool PointResidual(const TrackingImage& image, const PinholeCamera& cam, 
   *r = val;
   if (dr_dp) *dr_dp = PullBackImageGradient(cam, p, gu, gv);
   return true;
+}
+
+// Row of dr/dxi in the canonical tangent (left perturbation): dp/dxi =
+// [I, -[p]x]  =>  dr/dxi = [w^T, (p x w)^T].
+inline void CanonicalRow(const Eigen::Vector3d& p, const Eigen::Vector3d& w, double* row) {
+  row[0] = w.x();
+  row[1] = w.y();
+  row[2] = w.z();
+  row[3] = p.y() * w.z() - p.z() * w.y();
+  row[4] = p.z() * w.x() - p.x() * w.z();
+  row[5] = p.x() * w.y() - p.y() * w.x();
+}
+
+// Upper triangle of a 6x6 symmetric matrix, 21 entries row-major.
+inline Matrix6d FromUpper(const double* h) {
+  Matrix6d H;
+  int k = 0;
+  for (int r = 0; r < 6; ++r)
+    for (int c = r; c < 6; ++c) H(r, c) = H(c, r) = h[k++];
+  return H;
 }
 
 // Residuals of points[0..n) at ambient x, and (if J != null) the n x A
@@ -314,9 +335,9 @@ void EvaluateAlignment(const TrackingImage& image, const PinholeCamera& cam,
     if (J_canonical && !ok) {
       J_canonical->row(i).setZero();  // also for a non-finite p
     } else if (J_canonical) {
-      // dp/dxi = [I, -[p]x]  =>  dr/dxi = [w^T, (p x w)^T].
-      J_canonical->row(i).head<3>() = w.transpose();
-      J_canonical->row(i).tail<3>() = p.cross(w).transpose();
+      double row[6];
+      CanonicalRow(p, w, row);
+      for (int k = 0; k < 6; ++k) (*J_canonical)(i, k) = row[k];
     }
   }
 }
@@ -340,6 +361,301 @@ double AlignmentCost(const TrackingImage& image, const PinholeCamera& cam,
     }
   }
   return cost;
+}
+
+Matrix6d TangentFromCanonical(const PoseParameterization& param, const double* x) {
+  const int A = param.ambient_size();
+  Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> C(A, 6), P(A, 6);
+  param.CanonicalJacobian(x, C.data());
+  CHECK(param.manifold()->PlusJacobian(x, P.data()));
+  return C.completeOrthogonalDecomposition().solve(Eigen::MatrixXd(P));
+}
+
+namespace {
+
+// The hot loops of LinearizeAlignment, in structure of arrays, each a plain
+// loop the compiler vectorises (the reductions through `omp simd`,
+// -fopenmp-simd, no OpenMP runtime). Built for the x86-64 baseline and for
+// x86-64-v3 (AVX2), picked at run time; -ffp-contract=off keeps both clones'
+// bits the same (costs/CMakeLists.txt).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define EVTRACK_LIN_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define EVTRACK_LIN_CLONES
+#endif
+
+struct LinearizeScratch {
+  std::vector<double> px, py, pz, u, v, val, gu, gv, r, j[6], wh, wg, rho0;
+  std::vector<uint8_t> ok, interior;
+  std::vector<int32_t> base;
+  void Resize(size_t n) {
+    base.resize(n);
+    for (std::vector<double>* a : {&px, &py, &pz, &u, &v, &val, &gu, &gv, &r, &wh, &wg, &rho0}) a->resize(n);
+    for (auto& a : j) a.resize(n);
+    ok.resize(n);
+    interior.resize(n);
+  }
+};
+
+// p = R p_ref + t; pixel by core/projection.h's formula (same operation
+// order as ProjectRectified); ok = in front of the camera. u = v = 0 if not.
+EVTRACK_LIN_CLONES
+void TransformProject(const double* __restrict pref, int n, const double* Rm, const double* tv, double fx,
+                      double fy, double cx, double cy, double* __restrict px, double* __restrict py,
+                      double* __restrict pz, double* __restrict u, double* __restrict v,
+                      uint8_t* __restrict ok) {
+  for (int i = 0; i < n; ++i) {
+    const double a = pref[3 * i], b = pref[3 * i + 1], c = pref[3 * i + 2];
+    // Eigen's R * p (column-major R) + t, in its order of operations.
+    const double x = Rm[0] * a + Rm[3] * b + Rm[6] * c + tv[0];
+    const double y = Rm[1] * a + Rm[4] * b + Rm[7] * c + tv[1];
+    const double z = Rm[2] * a + Rm[5] * b + Rm[8] * c + tv[2];
+    const bool front = z >= kMinDepth;
+    const double iz = 1.0 / (front ? z : 1.0);
+    px[i] = x;
+    py[i] = y;
+    pz[i] = z;
+    u[i] = front ? fx * x * iz + cx : 0.0;
+    v[i] = front ? fy * y * iz + cy : 0.0;
+    ok[i] = front ? 1 : 0;
+  }
+}
+
+// Cell of every point: base index of its 4x4 taps and fractions; interior
+// = ok and TrackingImage::IsInterior (the others are sampled by Sample
+// afterwards; their cell here is a dummy in-range one).
+void Cells(const TrackingImage& image, int n, const double* __restrict u, const double* __restrict v,
+           const uint8_t* __restrict ok, int32_t* __restrict base, double* __restrict fu,
+           double* __restrict fv, uint8_t* __restrict interior) {
+  const int w = image.width();
+  for (int i = 0; i < n; ++i) {
+    const double cu = std::floor(u[i]), cv = std::floor(v[i]);
+    const int c = static_cast<int>(cu), r = static_cast<int>(cv);
+    const bool in = ok[i] && image.IsInterior(c, r);
+    base[i] = in ? (r - 1) * w + (c - 1) : 0;
+    fu[i] = in ? u[i] - cu : 0.0;
+    fv[i] = in ? v[i] - cv : 0.0;
+    interior[i] = in ? 1 : 0;
+  }
+}
+
+// TrackingImage::SampleCell for every point.
+EVTRACK_LIN_CLONES
+void SampleCells(const float* __restrict values, int stride, int n, const int32_t* __restrict base,
+                 const double* __restrict fu, const double* __restrict fv, double* __restrict val,
+                 double* __restrict gu, double* __restrict gv) {
+  for (int i = 0; i < n; ++i) {
+    double value, dx, dy;
+    TrackingImage::SampleCell(values, base[i], stride, fu[i], fv[i], &value, &dx, &dy);
+    val[i] = value;
+    gu[i] = dx;
+    gv[i] = dy;
+  }
+}
+
+// Residual (clamped to 255; 255 and zero gradient if not ok) and canonical
+// Jacobian row [w, p x w], w = PullBackImageGradient's formula.
+EVTRACK_LIN_CLONES
+void ResidualRows(int n, double fx, double fy, const double* __restrict px, const double* __restrict py,
+                  const double* __restrict pz, const uint8_t* __restrict ok, const double* __restrict val,
+                  const double* __restrict gu, const double* __restrict gv, double* __restrict r,
+                  double* __restrict j0, double* __restrict j1, double* __restrict j2, double* __restrict j3,
+                  double* __restrict j4, double* __restrict j5) {
+  for (int i = 0; i < n; ++i) {
+    const bool over = val[i] > kBlankResidual;
+    const bool good = ok[i] != 0;
+    r[i] = good && !over ? val[i] : kBlankResidual;
+    const double g_u = good && !over ? gu[i] : 0.0, g_v = good && !over ? gv[i] : 0.0;
+    const double x = px[i], y = py[i], z = good ? pz[i] : 1.0;
+    const double iz = 1.0 / z;
+    const double a = g_u * fx * iz, b = g_v * fy * iz;
+    const double w0 = a, w1 = b, w2 = -(a * x + b * y) * iz;
+    j0[i] = w0;
+    j1[i] = w1;
+    j2[i] = w2;
+    j3[i] = y * w2 - z * w1;
+    j4[i] = z * w0 - x * w2;
+    j5[i] = x * w1 - y * w0;
+  }
+}
+
+// h (upper triangle, 21, row-major) += sum_i wh_i J_i J_i^T and g += sum_i
+// wg_i J_i over [b, e); wh = null: weights 1, no g.
+EVTRACK_LIN_CLONES
+void AccumulateNormal(const double* __restrict j0, const double* __restrict j1, const double* __restrict j2,
+                      const double* __restrict j3, const double* __restrict j4, const double* __restrict j5,
+                      const double* __restrict wh, const double* __restrict wg, int b, int e, double* h,
+                      double* g) {
+  double h00 = 0, h01 = 0, h02 = 0, h03 = 0, h04 = 0, h05 = 0, h11 = 0, h12 = 0, h13 = 0, h14 = 0, h15 = 0;
+  double h22 = 0, h23 = 0, h24 = 0, h25 = 0, h33 = 0, h34 = 0, h35 = 0, h44 = 0, h45 = 0, h55 = 0;
+  double g0 = 0, g1 = 0, g2 = 0, g3 = 0, g4 = 0, g5 = 0;
+  if (wh == nullptr) {
+#pragma omp simd reduction(+ : h00, h01, h02, h03, h04, h05, h11, h12, h13, h14, h15, h22, h23, h24, h25, h33, \
+                           h34, h35, h44, h45, h55)
+    for (int i = b; i < e; ++i) {
+      const double a0 = j0[i], a1 = j1[i], a2 = j2[i], a3 = j3[i], a4 = j4[i], a5 = j5[i];
+      h00 += a0 * a0, h01 += a0 * a1, h02 += a0 * a2, h03 += a0 * a3, h04 += a0 * a4, h05 += a0 * a5;
+      h11 += a1 * a1, h12 += a1 * a2, h13 += a1 * a3, h14 += a1 * a4, h15 += a1 * a5;
+      h22 += a2 * a2, h23 += a2 * a3, h24 += a2 * a4, h25 += a2 * a5;
+      h33 += a3 * a3, h34 += a3 * a4, h35 += a3 * a5;
+      h44 += a4 * a4, h45 += a4 * a5;
+      h55 += a5 * a5;
+    }
+  } else {
+#pragma omp simd reduction(+ : h00, h01, h02, h03, h04, h05, h11, h12, h13, h14, h15, h22, h23, h24, h25, h33, \
+                           h34, h35, h44, h45, h55, g0, g1, g2, g3, g4, g5)
+    for (int i = b; i < e; ++i) {
+      const double s = wh[i], t = wg[i];
+      const double a0 = j0[i], a1 = j1[i], a2 = j2[i], a3 = j3[i], a4 = j4[i], a5 = j5[i];
+      const double b0 = s * a0, b1 = s * a1, b2 = s * a2, b3 = s * a3, b4 = s * a4, b5 = s * a5;
+      h00 += b0 * a0, h01 += b0 * a1, h02 += b0 * a2, h03 += b0 * a3, h04 += b0 * a4, h05 += b0 * a5;
+      h11 += b1 * a1, h12 += b1 * a2, h13 += b1 * a3, h14 += b1 * a4, h15 += b1 * a5;
+      h22 += b2 * a2, h23 += b2 * a3, h24 += b2 * a4, h25 += b2 * a5;
+      h33 += b3 * a3, h34 += b3 * a4, h35 += b3 * a5;
+      h44 += b4 * a4, h45 += b4 * a5;
+      h55 += b5 * a5;
+      g0 += t * a0, g1 += t * a1, g2 += t * a2, g3 += t * a3, g4 += t * a4, g5 += t * a5;
+    }
+  }
+  const double hs[21] = {h00, h01, h02, h03, h04, h05, h11, h12, h13, h14, h15,
+                         h22, h23, h24, h25, h33, h34, h35, h44, h45, h55};
+  for (int k = 0; k < 21; ++k) h[k] += hs[k];
+  if (g != nullptr) {
+    const double gs[6] = {g0, g1, g2, g3, g4, g5};
+    for (int k = 0; k < 6; ++k) g[k] += gs[k];
+  }
+}
+
+// Per-point weights of the normal equations from rho = loss(r^2): Ceres'
+// Corrector (internal::CorrectResidual's formula) or ESVO's scaling. H gets
+// wh = j_scale^2, g gets wg = j_scale * r_scale * r; returns the cost.
+EVTRACK_LIN_CLONES
+double RobustWeights(int n, const double* __restrict r, const double* __restrict rho0,
+                     const double* __restrict rho1, const double* __restrict rho2, bool esvo,
+                     double* __restrict wh, double* __restrict wg) {
+  double cost = 0.0;
+#pragma omp simd reduction(+ : cost)
+  for (int i = 0; i < n; ++i) {
+    const double s = r[i] * r[i];
+    const double sqrt_rho1 = std::sqrt(rho1[i]);
+    double r_scale = sqrt_rho1, j_scale = sqrt_rho1;
+    if (esvo) {
+      r_scale = std::sqrt(std::max(rho1[i], 0.0));
+      j_scale = 1.0;
+    } else if (s != 0.0 && rho2[i] > 0.0) {
+      const double alpha = 1.0 - std::sqrt(1.0 + 2.0 * s * rho2[i] / rho1[i]);
+      r_scale = sqrt_rho1 / (1.0 - alpha);
+      j_scale = sqrt_rho1 * (1.0 - alpha);
+    }
+    wh[i] = j_scale * j_scale;
+    wg[i] = j_scale * (r_scale * r[i]);
+    cost += 0.5 * rho0[i];
+  }
+  return cost;
+}
+
+EVTRACK_LIN_CLONES
+double PlainWeights(int n, const double* __restrict r, double* __restrict wh, double* __restrict wg) {
+  double cost = 0.0;
+#pragma omp simd reduction(+ : cost)
+  for (int i = 0; i < n; ++i) {
+    wh[i] = 1.0;
+    wg[i] = r[i];
+    cost += 0.5 * r[i] * r[i];
+  }
+  return cost;
+}
+
+}  // namespace
+
+void LinearizeAlignment(const TrackingImage& image, const PinholeCamera& cam,
+                        const Eigen::Vector3d* points_ref, int n, const PoseParameterization& param,
+                        const ceres::LossFunction* loss, const double* x, const LinearizeOptions& options,
+                        AlignmentNormalEquations* out) {
+  thread_local LinearizeScratch sc;
+  sc.Resize(static_cast<size_t>(std::max(n, 1)));
+  const SE3 T = param.ToPose(x);
+  const Eigen::Matrix3d R = T.rotation();
+  const Eigen::Vector3d t = T.translation();
+  const bool normal = options.normal;
+  const int bs = normal ? options.canonical_batch_size : 0;
+  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "packed Vector3d");
+  TransformProject(points_ref->data(), n, R.data(), t.data(), cam.fx, cam.fy, cam.cx, cam.cy, sc.px.data(),
+                   sc.py.data(), sc.pz.data(), sc.u.data(), sc.v.data(), sc.ok.data());
+  int valid = 0;
+  for (int i = 0; i < n; ++i) {
+    if (sc.ok[i] && !image.IsValid(sc.u[i], sc.v[i])) sc.ok[i] = 0;
+    valid += sc.ok[i];
+  }
+  // Fractions in wh / wg (scratch until the weights).
+  Cells(image, n, sc.u.data(), sc.v.data(), sc.ok.data(), sc.base.data(), sc.wh.data(), sc.wg.data(),
+        sc.interior.data());
+  SampleCells(image.values().data(), image.width(), n, sc.base.data(), sc.wh.data(), sc.wg.data(),
+              sc.val.data(), sc.gu.data(), sc.gv.data());
+  for (int i = 0; i < n; ++i) {  // the 4x4 neighbourhood crosses the border: Ceres' clamped interpolator
+    if (sc.ok[i] && !sc.interior[i]) image.Sample(sc.u[i], sc.v[i], &sc.val[i], &sc.gu[i], &sc.gv[i]);
+  }
+  double* const j[6] = {sc.j[0].data(), sc.j[1].data(), sc.j[2].data(),
+                        sc.j[3].data(), sc.j[4].data(), sc.j[5].data()};
+  ResidualRows(n, cam.fx, cam.fy, sc.px.data(), sc.py.data(), sc.pz.data(), sc.ok.data(), sc.val.data(),
+               sc.gu.data(), sc.gv.data(), sc.r.data(), j[0], j[1], j[2], j[3], j[4], j[5]);
+  out->points_inlier = -1;
+  if (options.inlier_residual >= 0.0) {
+    int inliers = 0;
+    for (int i = 0; i < n; ++i) inliers += sc.ok[i] && std::abs(sc.r[i]) <= options.inlier_residual ? 1 : 0;
+    out->points_inlier = inliers;
+  }
+  double cost;
+  if (loss == nullptr) {
+    cost = PlainWeights(n, sc.r.data(), sc.wh.data(), sc.wg.data());
+  } else {
+    // rho in gu / gv / val (no longer needed).
+    double* rho0 = sc.rho0.data();
+    double* rho1 = sc.gu.data();
+    double* rho2 = sc.gv.data();
+    for (int i = 0; i < n; ++i) {
+      double rho[3];
+      loss->Evaluate(sc.r[i] * sc.r[i], rho);
+      rho0[i] = rho[0];
+      rho1[i] = rho[1];
+      rho2[i] = rho[2];
+    }
+    cost =
+        RobustWeights(n, sc.r.data(), rho0, rho1, rho2, options.esvo_weighting, sc.wh.data(), sc.wg.data());
+  }
+  out->cost = cost;
+  out->points_valid = valid;
+  out->H_canonical_batches.clear();
+  if (!normal) {
+    out->JtJ.setZero();
+    out->Jtr.setZero();
+    return;
+  }
+  double h[21] = {0}, g[6] = {0};
+  AccumulateNormal(j[0], j[1], j[2], j[3], j[4], j[5], sc.wh.data(), sc.wg.data(), 0, n, h, g);
+  if (bs > 0) {
+    out->H_canonical_batches.reserve((n + bs - 1) / bs);
+    for (int b = 0; b < n; b += bs) {
+      double hb[21] = {0};
+      AccumulateNormal(j[0], j[1], j[2], j[3], j[4], j[5], nullptr, nullptr, b, std::min(n, b + bs), hb,
+                       nullptr);
+      out->H_canonical_batches.push_back(FromUpper(hb));
+    }
+  }
+  const Matrix6d M = TangentFromCanonical(param, x);
+  out->JtJ = M.transpose() * FromUpper(h) * M;
+  out->Jtr = M.transpose() * Eigen::Map<const Vector6d>(g);
+}
+
+void LinearizeAlignment(const TrackingImage& image, const PinholeCamera& cam,
+                        const std::vector<Eigen::Vector3d>& points_ref, const PoseParameterization& param,
+                        const ceres::LossFunction* loss, const double* x, bool normal,
+                        int canonical_batch_size, AlignmentNormalEquations* out) {
+  LinearizeOptions o;
+  o.normal = normal;
+  o.canonical_batch_size = canonical_batch_size;
+  LinearizeAlignment(image, cam, points_ref.data(), static_cast<int>(points_ref.size()), param, loss, x, o,
+                     out);
 }
 
 }  // namespace evtrack

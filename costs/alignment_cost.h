@@ -93,4 +93,56 @@ double AlignmentCost(const TrackingImage& image, const PinholeCamera& cam,
                      const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref,
                      const ceres::LossFunction* loss);
 
+// The Gauss-Newton normal equations of the same problem, for solvers that do
+// not go through Ceres (solvers/lean_solver.h). Residuals and dr/dp are the
+// Ceres cost's (one implementation: PointResidual in alignment_cost.cc); the
+// Jacobian row of a point is formed in the canonical tangent,
+// J_can = [dr/dp, p x dr/dp], then mapped into the tangent of
+// param.manifold() (the space Ceres' LM works in) by the fixed 6x6
+// TangentFromCanonical(x): J_tan = J_can * M. The loss is applied per point
+// exactly as Ceres' Corrector does (internal::CorrectResidual), so
+// JtJ / Jtr / cost are what Ceres assembles for DENSE_NORMAL_CHOLESKY (up to
+// summation order).
+struct AlignmentNormalEquations {
+  double cost = 0.0;                // sum_i 0.5 rho(r_i^2): Ceres' cost
+  Matrix6d JtJ = Matrix6d::Zero();  // sum_i J_i^T J_i (corrected, tangent of the manifold), symmetric
+  Vector6d Jtr = Vector6d::Zero();  // sum_i J_i^T r_i (corrected): the gradient
+  int points_valid = 0;
+  int points_inlier = -1;  // LinearizeOptions::inlier_residual >= 0 only
+  // Only if canonical_batch_size > 0: UNWEIGHTED (no loss) J_can^T J_can
+  // over consecutive batches of canonical_batch_size points in the given
+  // order (the last batch may be partial): the degeneracy check's terms
+  // (solvers/degeneracy.h, DegeneracyFromBatches) at the same evaluation.
+  std::vector<Matrix6d> H_canonical_batches;
+};
+
+struct LinearizeOptions {
+  bool normal = true;            // false: cost (and points_valid) only
+  int canonical_batch_size = 0;  // > 0: also H_canonical_batches
+  // ESVO's robust weighting (ESVO_NOTES.md) instead of Ceres' corrector: the
+  // residual scaled by sqrt(rho'(r^2)), the Jacobian not. cost stays
+  // sum_i 0.5 rho(r_i^2). Used by the esvo_batched scheme only.
+  bool esvo_weighting = false;
+  // >= 0: also count points_inlier (valid and |r| <= inlier_residual, raw r),
+  // solvers/tracker.h's CountValidInliers at the same pose.
+  double inlier_residual = -1.0;
+};
+// Points points_ref[0..n) at ambient x (layout of `param`). `loss` may be null.
+void LinearizeAlignment(const TrackingImage& image, const PinholeCamera& cam,
+                        const Eigen::Vector3d* points_ref, int n, const PoseParameterization& param,
+                        const ceres::LossFunction* loss, const double* x, const LinearizeOptions& options,
+                        AlignmentNormalEquations* out);
+
+// Evaluates at ambient x (layout of `param`); normal = false computes the
+// cost only. `loss` may be null.
+void LinearizeAlignment(const TrackingImage& image, const PinholeCamera& cam,
+                        const std::vector<Eigen::Vector3d>& points_ref, const PoseParameterization& param,
+                        const ceres::LossFunction* loss, const double* x, bool normal,
+                        int canonical_batch_size, AlignmentNormalEquations* out);
+
+// M with J_tangent = J_canonical * M at x: tangent delta of param.manifold()
+// moves the pose by the canonical xi = M delta (to first order), M =
+// pinv(dx/dxi) * dPlus/ddelta.
+Matrix6d TangentFromCanonical(const PoseParameterization& param, const double* x);
+
 }  // namespace evtrack

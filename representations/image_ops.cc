@@ -46,13 +46,45 @@ GaussianBlurNegative::GaussianBlurNegative(int width, int height, int kernel_siz
     : width_(width), height_(height), radius_(kernel_size / 2), kernel_(GaussianKernel(kernel_size, sigma)) {
   CHECK_GT(width_, 0);
   CHECK_GT(height_, 0);
-  tmp_.resize(static_cast<size_t>(width_) * height_);
+  ring_.resize(static_cast<size_t>(width_) * kernel_size);
+  scratch_.resize(width_);
 }
 
-void GaussianBlurNegative::Blur(const float* in, float* out) { Run(in, out, false); }
-void GaussianBlurNegative::BlurNegative(const float* in, float* out) { Run(in, out, true); }
+void GaussianBlurNegative::Blur(const float* in, float* out) {
+  CHECK(in != out) << "GaussianBlurNegative: in and out must differ";
+  const size_t w = width_;
+  Run([in, w](int y, float*) { return in + y * w; }, out, false);
+}
+void GaussianBlurNegative::BlurNegative(const float* in, float* out) {
+  CHECK(in != out) << "GaussianBlurNegative: in and out must differ";
+  const size_t w = width_;
+  Run([in, w](int y, float*) { return in + y * w; }, out, true);
+}
+void GaussianBlurNegative::BlurNegativeRows(const RowSource& row, float* out) { Run(row, out, true); }
 
 namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define EVTRACK_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define EVTRACK_SIMD_CLONES
+#endif
+
+EVTRACK_SIMD_CLONES
+void Horizontal5(const float* __restrict src, float* __restrict dst, int x_lo, int x_hi, const float* k) {
+  const float k0 = k[0], k1 = k[1], k2 = k[2], k3 = k[3], k4 = k[4];
+  for (int x = x_lo; x < x_hi; ++x)
+    dst[x] = k0 * src[x - 2] + k1 * src[x - 1] + k2 * src[x] + k3 * src[x + 1] + k4 * src[x + 2];
+}
+
+EVTRACK_SIMD_CLONES
+void Vertical5(const float* __restrict a, const float* __restrict b, const float* __restrict c,
+               const float* __restrict d, const float* __restrict e, float* __restrict dst, int w,
+               const float* k, float bias, float sign) {
+  const float k0 = k[0], k1 = k[1], k2 = k[2], k3 = k[3], k4 = k[4];
+  for (int x = 0; x < w; ++x)
+    dst[x] = bias + sign * (k0 * a[x] + k1 * b[x] + k2 * c[x] + k3 * d[x] + k4 * e[x]);
+}
 
 // Horizontal pass of one row. R == 2 (the default 5x5): taps written out,
 // one store per pixel; otherwise generic radius r_dyn, accumulated tap by tap.
@@ -67,9 +99,7 @@ void HorizontalRow(const float* __restrict src, float* __restrict dst, int w, co
     dst[x] = s;
   }
   if (R == 2) {
-    const float k0 = k[0], k1 = k[1], k2 = k[2], k3 = k[3], k4 = k[4];
-    for (int x = x_lo; x < x_hi; ++x)
-      dst[x] = k0 * src[x - 2] + k1 * src[x - 1] + k2 * src[x] + k3 * src[x + 1] + k4 * src[x + 2];
+    Horizontal5(src, dst, x_lo, x_hi, k);
   } else {
     for (int x = x_lo; x < x_hi; ++x) dst[x] = 0.f;
     for (int j = 0; j < ks; ++j) {
@@ -85,60 +115,64 @@ void HorizontalRow(const float* __restrict src, float* __restrict dst, int w, co
   }
 }
 
-// Vertical pass of one output row from the rows of tmp it needs.
+// Vertical pass of one output row from the 2r+1 horizontally blurred rows it
+// needs (rows[j] = row y + j - r, reflected).
 template <int R>
-void VerticalRow(const float* tmp, float* __restrict dst, int w, int h, int y, const float* k, int r_dyn,
+void VerticalRow(const float* const* rows, float* __restrict dst, int w, const float* k, int r_dyn,
                  bool negative) {
   const int r = R > 0 ? R : r_dyn;
   const float bias = negative ? 255.f : 0.f, sign = negative ? -1.f : 1.f;
   if (R == 2) {
-    const float* __restrict a = tmp + static_cast<size_t>(Reflect101(y - 2, h)) * w;
-    const float* __restrict b = tmp + static_cast<size_t>(Reflect101(y - 1, h)) * w;
-    const float* __restrict c = tmp + static_cast<size_t>(y) * w;
-    const float* __restrict d = tmp + static_cast<size_t>(Reflect101(y + 1, h)) * w;
-    const float* __restrict e = tmp + static_cast<size_t>(Reflect101(y + 2, h)) * w;
-    const float k0 = k[0], k1 = k[1], k2 = k[2], k3 = k[3], k4 = k[4];
-    for (int x = 0; x < w; ++x)
-      dst[x] = bias + sign * (k0 * a[x] + k1 * b[x] + k2 * c[x] + k3 * d[x] + k4 * e[x]);
+    Vertical5(rows[0], rows[1], rows[2], rows[3], rows[4], dst, w, k, bias, sign);
     return;
   }
   const int ks = 2 * r + 1;
-  const float* row0 = tmp + static_cast<size_t>(Reflect101(y - r, h)) * w;
-  for (int x = 0; x < w; ++x) dst[x] = k[0] * row0[x];
+  for (int x = 0; x < w; ++x) dst[x] = k[0] * rows[0][x];
   for (int j = 1; j < ks; ++j) {
     const float kj = k[j];
-    const float* row = tmp + static_cast<size_t>(Reflect101(y + j - r, h)) * w;
+    const float* row = rows[j];
     for (int x = 0; x < w; ++x) dst[x] += kj * row[x];
   }
   for (int x = 0; x < w; ++x) dst[x] = bias + sign * dst[x];
 }
 
+// Rows produced in order into a ring of ks horizontally blurred rows; output
+// row y needs rows reflect(y - r .. y + r), all among the last ks produced.
 template <int R>
-void SeparableBlur(const float* in, float* out, float* tmp, int w, int h, const float* k, int r,
-                   bool negative) {
-  for (int y = 0; y < h; ++y)
-    HorizontalRow<R>(in + static_cast<size_t>(y) * w, tmp + static_cast<size_t>(y) * w, w, k, r);
-  for (int y = 0; y < h; ++y) VerticalRow<R>(tmp, out + static_cast<size_t>(y) * w, w, h, y, k, r, negative);
+void SeparableBlurRows(const GaussianBlurNegative::RowSource& source, float* out, float* ring, float* scratch,
+                       int w, int h, const float* k, int r, bool negative) {
+  const int ks = 2 * r + 1;
+  int produced = 0;
+  const float* rows[32];
+  for (int y = 0; y < h; ++y) {
+    const int need = std::min(h - 1, y + r);
+    for (; produced <= need; ++produced)
+      HorizontalRow<R>(source(produced, scratch), ring + static_cast<size_t>(produced % ks) * w, w, k, r);
+    for (int j = 0; j < ks; ++j) rows[j] = ring + static_cast<size_t>(Reflect101(y + j - r, h) % ks) * w;
+    VerticalRow<R>(rows, out + static_cast<size_t>(y) * w, w, k, r, negative);
+  }
 }
 
 }  // namespace
 
-void GaussianBlurNegative::Run(const float* in, float* out, bool negative) {
-  CHECK(in != out) << "GaussianBlurNegative: in and out must differ";
+void GaussianBlurNegative::Run(const RowSource& source, float* out, bool negative) {
   const int w = width_, h = height_, r = radius_;
-  const size_t n = static_cast<size_t>(w) * h;
   if (r == 0) {
-    if (negative)
-      NegativeImage(in, n, out);
-    else
-      std::copy(in, in + n, out);
+    for (int y = 0; y < h; ++y) {
+      const float* row = source(y, scratch_.data());
+      float* o = out + static_cast<size_t>(y) * w;
+      if (negative)
+        NegativeImage(row, w, o);
+      else
+        std::copy(row, row + w, o);
+    }
     return;
   }
   const float* k = kernel_.data();
   if (r == 2)
-    SeparableBlur<2>(in, out, tmp_.data(), w, h, k, r, negative);
+    SeparableBlurRows<2>(source, out, ring_.data(), scratch_.data(), w, h, k, r, negative);
   else
-    SeparableBlur<0>(in, out, tmp_.data(), w, h, k, r, negative);
+    SeparableBlurRows<0>(source, out, ring_.data(), scratch_.data(), w, h, k, r, negative);
 }
 
 void GaussianBlur(const float* in, int width, int height, int kernel_size, double sigma, float* out) {

@@ -4,6 +4,7 @@
 // Borders: reflect-101 (OpenCV's default: ... c b | a b c ... ), so a blurred
 // constant image stays exactly constant up to rounding.
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,21 +19,33 @@ std::vector<float> GaussianKernel(int size, double sigma);
 // Blur + negative with preallocated scratch, for one image size:
 //   out = 255 - G * in    (Negative)
 //   out = G * in          (Blur)
-// kernel_size 1 = no blur. Separable, hand-written (vectorisable) passes.
+// kernel_size 1 = no blur. Separable, hand-written passes that the compiler
+// vectorises; the hot loops are built twice (x86-64 baseline and
+// x86-64-v3 = AVX2) and picked at run time, with the same results (no FMA
+// contraction: representations/CMakeLists.txt sets -ffp-contract=off).
 class GaussianBlurNegative {
  public:
   GaussianBlurNegative(int width, int height, int kernel_size, double sigma);
   void Blur(const float* in, float* out);
   void BlurNegative(const float* in, float* out);
+  // Fused variant: the input rows come from `row(y, scratch)` (which returns
+  // the row, either its own memory or `scratch`, width() floats), each
+  // produced once, in order, into a ring of kernel_size horizontally blurred
+  // rows, so a producer (the time surface's decay) + blur + negative is one
+  // pass over the image that stays in cache. Same arithmetic as
+  // BlurNegative, so the same bits.
+  using RowSource = std::function<const float*(int y, float* scratch)>;
+  void BlurNegativeRows(const RowSource& row, float* out);
   int width() const { return width_; }
   int height() const { return height_; }
   const std::vector<float>& kernel() const { return kernel_; }
 
  private:
-  void Run(const float* in, float* out, bool negative);
+  void Run(const RowSource& row, float* out, bool negative);
   int width_, height_, radius_;
   std::vector<float> kernel_;
-  std::vector<float> tmp_;  // horizontal pass result
+  std::vector<float> ring_;     // kernel_size horizontally blurred rows
+  std::vector<float> scratch_;  // one input row
 };
 
 // One-shot Gaussian blur (allocates); `out` may not alias `in`.

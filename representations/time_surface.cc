@@ -19,7 +19,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // i = round(z), |f| <= 1/2 (split in double, so that the argument's rounding
 // does not grow with a), 2^f by its degree-6 Taylor series in w = f ln 2
 // (remainder < 1.3e-7), 2^i by building the float's exponent bits.
-inline float ExpNeg(double a) {
+inline float ExpNegInline(double a) {
   const double z = a * -1.4426950408889634;  // <= 0
   const int i = -static_cast<int>(0.5 - z);  // round(z) for z <= 0
   const float w = static_cast<float>((z - static_cast<double>(i)) * 0.6931471805599453);
@@ -34,6 +34,29 @@ inline float ExpNeg(double a) {
   float scale;
   std::memcpy(&scale, &bits, sizeof(scale));
   return p * scale;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define EVTRACK_TS_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define EVTRACK_TS_CLONES
+#endif
+
+// Positive TS values of n pixels: 255 exp(-(t_rel - t_last) / decay), 0 for
+// pixels older than the cutoff (also -inf = never); an event after t shows
+// as 255. Built for the baseline and for AVX2, picked at run time; the same
+// bits either way (no FMA contraction).
+EVTRACK_TS_CLONES
+void PositiveRow(const double* __restrict t_last, float* __restrict o, size_t n, double t_rel, double t_min,
+                 double inv_decay) {
+  const double cutoff = kCutoffDecays;
+  for (size_t i = 0; i < n; ++i) {
+    const double tl = t_last[i];
+    double a = (t_rel - tl) * inv_decay;
+    a = a < 0.0 ? 0.0 : (a > cutoff ? cutoff : a);
+    const float v = 255.f * ExpNegInline(a);
+    o[i] = tl > t_min ? v : 0.f;
+  }
 }
 
 // First invalid key of `o` and why (key empty if valid).
@@ -55,6 +78,8 @@ void Validate(const TimeSurfaceOptions& o, std::string* key, std::string* why) {
 }
 
 }  // namespace
+
+float TimeSurfaceExpNeg(double a) { return ExpNegInline(a); }
 
 void TimeSurfaceOptions::Read(YamlReader& r) {
   ReadFields(r, this);
@@ -121,23 +146,17 @@ void TimeSurface::AddEvents(const EventView& events) {
 }
 
 void TimeSurface::Positive(int64_t t_ns, float* out) const {
-  const size_t n = t_last_rel_.size();
-  const double* __restrict t_last = t_last_rel_.data();
-  float* __restrict o = out;
+  const int w = rect_.width(), h = rect_.height();
+  for (int y = 0; y < h; ++y) PositiveRows(t_ns, y, 1, out + static_cast<size_t>(y) * w);
+}
+
+void TimeSurface::PositiveRows(int64_t t_ns, int y0, int rows, float* out) const {
+  const size_t w = rect_.width();
   const double decay_ns = options_.decay_s * 1e9;
   const double t_rel = static_cast<double>(t_ns - t_origin_ns_);
   // Pixels with t_last <= t_min are exactly 0 (also catches -inf = never).
   const double t_min = t_rel - kCutoffDecays * decay_ns;
-  const double inv_decay = 1.0 / decay_ns;
-  const double cutoff = kCutoffDecays;
-  for (size_t i = 0; i < n; ++i) {
-    const double tl = t_last[i];
-    // Decays elapsed, clamped to [0, cutoff] (an event after t_ns shows as 255).
-    double a = (t_rel - tl) * inv_decay;
-    a = a < 0.0 ? 0.0 : (a > cutoff ? cutoff : a);
-    const float v = 255.f * ExpNeg(a);
-    o[i] = tl > t_min ? v : 0.f;
-  }
+  PositiveRow(t_last_rel_.data() + y0 * w, out, rows * w, t_rel, t_min, 1.0 / decay_ns);
 }
 
 std::vector<float> TimeSurface::BuildPositive(int64_t t_ns) {
@@ -152,11 +171,20 @@ std::shared_ptr<const TrackingImage> TimeSurface::BuildPositiveImage(int64_t t_n
 }
 
 std::shared_ptr<const TrackingImage> TimeSurface::Build(int64_t t_ns) {
-  Positive(t_ns, positive_.data());
-  if (options_.median_filter > 0)
+  std::vector<float> values(t_last_rel_.size());
+  if (options_.median_filter > 0) {
+    Positive(t_ns, positive_.data());
     MedianFilter(positive_.data(), rect_.width(), rect_.height(), options_.median_filter, positive_.data());
-  std::vector<float> values(positive_.size());
-  blur_.BlurNegative(positive_.data(), values.data());
+    blur_.BlurNegative(positive_.data(), values.data());
+  } else {
+    // One pass: each row decayed into scratch, blurred into the ring, negated out.
+    blur_.BlurNegativeRows(
+        [this, t_ns](int y, float* scratch) {
+          PositiveRows(t_ns, y, 1, scratch);
+          return scratch;
+        },
+        values.data());
+  }
   return std::make_shared<const TrackingImage>(rect_.width(), rect_.height(), std::move(values),
                                                rect_.valid_mask(), t_ns);
 }

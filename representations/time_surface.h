@@ -6,12 +6,11 @@
 // tracking image Ibar = 255 - G * I (Gaussian, 5x5 by default).
 //
 // Cost: AddEvents is O(1) per event (one LUT read, one store). Build is
-// O(W*H) per frame, vectorised (polynomial exp, relative error < 2e-7, no
-// libm call). Memory: one double per rectified pixel (~720 KB at 346x260)
-// plus scratch, independent of the stream length.
-// Pixels whose latest event is older than 24 decays (255 * exp(-24) ~ 1e-8)
-// are exactly 0.
-// The caller builds at a fixed rate (100 Hz in the paper and ESVO).
+// O(W*H) per frame in ONE pass over the rows (decay with a polynomial exp,
+// relative error < 3e-7, no libm call; separable blur through a ring of
+// rows; negative), vectorised, AVX2 picked at run time. Memory: one double per rectified pixel (~720 KB at
+// 346x260) plus scratch, independent of the stream length. Pixels whose latest event is older than 24 decays
+// (255 * exp(-24) ~ 1e-8) are exactly 0. The caller builds at a fixed rate (100 Hz in the paper and ESVO).
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,6 +22,11 @@
 #include "representations/representation.h"
 
 namespace evtrack {
+
+// The exp of the time surface: exp(-a) for a in [0, 24] with relative error
+// < 3e-7 (degree-6 polynomial of 2^f and exponent bits; no libm call, so it
+// vectorises). Exposed for its error test.
+float TimeSurfaceExpNeg(double a);
 
 struct TimeSurfaceOptions {
   double decay_s = 0.03;          // paper / ESVO: 30 ms
@@ -76,6 +80,7 @@ class TimeSurface : public Representation {
 
  private:
   void Positive(int64_t t_ns, float* out) const;
+  void PositiveRows(int64_t t_ns, int y0, int rows, float* out) const;
 
   TimeSurfaceOptions options_;
   PolarityMode polarity_ = PolarityMode::kBoth;

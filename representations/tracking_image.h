@@ -66,10 +66,28 @@ class TrackingImage {
       SampleCeres(x, y, value, dvalue_dx, dvalue_dy);
       return;
     }
-    const double fx = x - c, fy = y - r;
-    const float* g = values_.data() + static_cast<size_t>(r - 1) * width_ + (c - 1);
+    SampleInterior(c, r, x - c, y - r, value, dvalue_dx, dvalue_dy);
+  }
+  // True if Sample(x, y) takes the inlined path: the 4x4 neighbourhood of
+  // (c, r) = floor(x, y) lies inside the image.
+  bool IsInterior(int c, int r) const { return c >= 1 && r >= 1 && c + 2 < width_ && r + 2 < height_; }
+  // Sample's inlined path at cell (c, r) (IsInterior), fractions fx, fy in
+  // [0, 1).
+  void SampleInterior(int c, int r, double fx, double fy, double* value, double* dvalue_dx,
+                      double* dvalue_dy) const {
+    SampleCell(values_.data(), (r - 1) * width_ + (c - 1), width_, fx, fy, value, dvalue_dx, dvalue_dy);
+  }
+  // The same on a raw grid: 4x4 taps values[base + k * stride + j]
+  // (base = top-left tap), indexed (not pointer-stepped) and branch-free so
+  // that a loop over many points vectorises with gathers
+  // (costs/alignment_cost.cc); the same arithmetic, so the same bits.
+  static void SampleCell(const float* values, int base, int stride, double fx, double fy, double* value,
+                         double* dvalue_dx, double* dvalue_dy) {
     double f[4], df[4];
-    for (int k = 0; k < 4; ++k, g += width_) Hermite(g[0], g[1], g[2], g[3], fx, &f[k], &df[k]);
+    for (int k = 0; k < 4; ++k) {
+      const int o = base + k * stride;
+      Hermite(values[o], values[o + 1], values[o + 2], values[o + 3], fx, &f[k], &df[k]);
+    }
     Hermite(f[0], f[1], f[2], f[3], fy, value, dvalue_dy);
     if (dvalue_dx != nullptr) Hermite(df[0], df[1], df[2], df[3], fy, dvalue_dx, nullptr);
   }

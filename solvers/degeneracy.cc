@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/projection.h"
+#include "costs/alignment_cost.h"
 
 namespace evtrack {
 
@@ -37,6 +37,7 @@ bool DegeneracyOptions::Check(std::string* why) const {
 DegeneracyAnalyzer::DegeneracyAnalyzer(const DegeneracyOptions& options) : options_(options) {
   std::string why;
   CHECK(options_.Check(&why)) << why;
+  se3_ = CreatePoseParameterization("se3");
 }
 
 namespace {
@@ -50,69 +51,40 @@ double LambdaMin(Matrix6d H, Vector6d* v) {
 }
 }  // namespace
 
-DegeneracyResult DegeneracyAnalyzer::Analyze(const TrackingImage& image, const PinholeCamera& cam,
-                                             const std::vector<Eigen::Vector3d>& points_ref,
-                                             const SE3& T_cur_ref) const {
+DegeneracyResult DegeneracyFromBatches(const std::vector<Matrix6d>& batches, int bs, int n,
+                                       int points_valid) {
   DegeneracyResult out;
-  const Eigen::Matrix3d R = T_cur_ref.rotation();
-  const Eigen::Vector3d t = T_cur_ref.translation();
-  const int n = static_cast<int>(points_ref.size());
-  const int bs = options_.esvo_batch_size;
+  out.points_valid = points_valid;
+  if (n == 0) return out;
+  // ESVO drops a trailing partial batch unless there is less than one full batch.
   const int full_batches = n / bs;
-  const int batches = std::max(1, full_batches);
-  // Points beyond the last full batch only count in the canonical H.
-  const int esvo_end = full_batches >= 1 ? full_batches * bs : n;
+  const int esvo_batches = std::max(1, full_batches);
+  CHECK_GE(static_cast<int>(batches.size()), esvo_batches);
   // ESVO scaling: rotation columns x2 (Cayley), then / 255^2.
   Vector6d d;
   d << 1, 1, 1, 2, 2, 2;
   const Matrix6d D = (d / 255.0).asDiagonal();
   double lambda_esvo = std::numeric_limits<double>::infinity();
-  // Upper triangle of the batch's J^T J, 21 entries, row-major.
-  double hb[21] = {0};
-  double hc[21] = {0};
-  auto to_matrix = [](const double* h, Matrix6d* H) {
-    int k = 0;
-    for (int r = 0; r < 6; ++r)
-      for (int c = r; c < 6; ++c) (*H)(r, c) = (*H)(c, r) = h[k++];
-  };
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d p = R * points_ref[i] + t;
-    double u, v;
-    if (ProjectRectified(cam, p, &u, &v)) {
-      if (image.IsValid(u, v)) {
-        double val, gx, gy;
-        image.Sample(u, v, &val, &gx, &gy);
-        if (val > 255.0) gx = gy = 0.0;  // clamped like the cost (Catmull-Rom overshoot)
-        // a = dI/dp (translation part); rotation part p x a.
-        const Eigen::Vector3d a = PullBackImageGradient(cam, p, gx, gy);
-        const double a0 = a.x(), a1 = a.y(), a2 = a.z();
-        const double j[6] = {
-            a0, a1, a2, p.y() * a2 - p.z() * a1, p.z() * a0 - p.x() * a2, p.x() * a1 - p.y() * a0};
-        int k = 0;
-        for (int r = 0; r < 6; ++r)
-          for (int c = r; c < 6; ++c) hb[k++] += j[r] * j[c];
-        ++out.points_valid;
-      }
-    }
-    const bool batch_end = (i + 1 <= esvo_end) && ((i + 1) % bs == 0 || i + 1 == esvo_end);
-    if (batch_end || i + 1 == n) {
-      if (i + 1 <= esvo_end) {
-        Matrix6d H;
-        to_matrix(hb, &H);
-        const Matrix6d He = D * H * D;
-        lambda_esvo = std::min(lambda_esvo, LambdaMin(He, nullptr));
-      }
-      for (int k = 0; k < 21; ++k) {
-        hc[k] += hb[k];
-        hb[k] = 0.0;
-      }
-    }
+  for (size_t b = 0; b < batches.size(); ++b) {
+    out.H_canonical += batches[b];
+    if (static_cast<int>(b) < esvo_batches)
+      lambda_esvo = std::min(lambda_esvo, LambdaMin(D * batches[b] * D, nullptr));
   }
-  to_matrix(hc, &out.H_canonical);
   out.lambda_canonical = LambdaMin(out.H_canonical, &out.eigenvector_canonical);
-  out.lambda_esvo = n == 0 ? 0.0 : lambda_esvo;
-  out.esvo_batches = n == 0 ? 0 : batches;
+  out.lambda_esvo = lambda_esvo;
+  out.esvo_batches = esvo_batches;
   return out;
+}
+
+DegeneracyResult DegeneracyAnalyzer::Analyze(const TrackingImage& image, const PinholeCamera& cam,
+                                             const std::vector<Eigen::Vector3d>& points_ref,
+                                             const SE3& T_cur_ref) const {
+  double x[7];
+  se3_->FromPose(T_cur_ref, x);
+  AlignmentNormalEquations ne;
+  LinearizeAlignment(image, cam, points_ref, *se3_, nullptr, x, true, options_.esvo_batch_size, &ne);
+  return DegeneracyFromBatches(ne.H_canonical_batches, options_.esvo_batch_size,
+                               static_cast<int>(points_ref.size()), ne.points_valid);
 }
 
 }  // namespace evtrack

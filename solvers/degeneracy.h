@@ -22,13 +22,21 @@
 //    unless there is less than one full batch), lambda_esvo = minimum over
 //    batches of lambda_min(H_batch).
 // Eigenvalues of a 6x6 symmetric matrix via Eigen's SelfAdjointEigenSolver.
+//
+// The per-point terms are those of the alignment cost's first linearisation
+// (costs/alignment_cost.h, LinearizeAlignment with canonical batches): the
+// lean tracker computes them while it forms its first normal equations, and
+// DegeneracyFromBatches turns them into the result without a second pass
+// ("lambda for free"); Analyze is the stand-alone pass over the same code.
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/camera.h"
 #include "core/config.h"
 #include "core/geometry.h"
+#include "costs/pose_parameterization.h"
 #include "representations/tracking_image.h"
 
 namespace evtrack {
@@ -59,6 +67,12 @@ struct DegeneracyResult {
   double Lambda(LambdaMode m) const { return m == LambdaMode::kEsvo ? lambda_esvo : lambda_canonical; }
 };
 
+// The result from UNWEIGHTED canonical J^T J partial sums over consecutive
+// batches of batch_size points (the last may be partial), n_points points in
+// all, points_valid of them inside the mask (AlignmentNormalEquations).
+DegeneracyResult DegeneracyFromBatches(const std::vector<Matrix6d>& H_canonical_batches, int batch_size,
+                                       int n_points, int points_valid);
+
 class DegeneracyAnalyzer {
  public:
   explicit DegeneracyAnalyzer(const DegeneracyOptions& options = DegeneracyOptions());
@@ -66,8 +80,11 @@ class DegeneracyAnalyzer {
   DegeneracyResult Analyze(const TrackingImage& image, const PinholeCamera& cam,
                            const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref) const;
 
+  int batch_size() const { return options_.esvo_batch_size; }
+
  private:
   DegeneracyOptions options_;
+  std::unique_ptr<PoseParameterization> se3_;  // to evaluate at an SE3
 };
 
 }  // namespace evtrack

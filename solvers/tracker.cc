@@ -2,6 +2,7 @@
 
 #include <ceres/problem.h>
 #include <ceres/solver.h>
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,10 +12,43 @@
 #include "core/projection.h"
 #include "costs/alignment_cost.h"
 #include "costs/robust_loss.h"
+#include "solvers/lean_solver.h"
 #include "solvers/point_selection.h"
 #include "solvers/vo/motion_model.h"
 
 namespace evtrack {
+
+namespace {
+struct SolverName {
+  TrackerSolver solver;
+  const char* name;
+};
+constexpr SolverName kTrackerSolverNames[] = {{TrackerSolver::kCeres, "ceres"},
+                                              {TrackerSolver::kLean, "lean"},
+                                              {TrackerSolver::kEsvoBatched, "esvo_batched"}};
+}  // namespace
+
+const char* TrackerSolverName(TrackerSolver s) {
+  for (const SolverName& n : kTrackerSolverNames)
+    if (n.solver == s) return n.name;
+  return "?";
+}
+
+bool ParseTrackerSolver(const std::string& name, TrackerSolver* s) {
+  for (const SolverName& n : kTrackerSolverNames) {
+    if (name == n.name) {
+      *s = n.solver;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<std::string> TrackerSolverNames() {
+  std::vector<std::string> names;
+  for (const SolverName& n : kTrackerSolverNames) names.push_back(n.name);
+  return names;
+}
 
 void TrackerOptions::Read(YamlReader& r) {
   ReadFields(r, this);
@@ -22,6 +56,13 @@ void TrackerOptions::Read(YamlReader& r) {
 }
 
 bool TrackerOptions::Check(std::string* why) const {
+  TrackerSolver solver_kind;
+  if (!ParseTrackerSolver(solver, &solver_kind)) {
+    std::string known;
+    for (const std::string& n : TrackerSolverNames()) known += (known.empty() ? "" : "|") + n;
+    *why = KeyError("tracker.solver", "unknown '" + solver + "' (known: " + known + ")");
+    return false;
+  }
   const std::vector<std::string> params = PoseParameterizationNames();
   if (std::find(params.begin(), params.end(), parameterization) == params.end()) {
     std::string known;
@@ -42,6 +83,14 @@ bool TrackerOptions::Check(std::string* why) const {
   if (max_iterations < 1)
     return fail("max_iterations", "must be >= 1, got " + std::to_string(max_iterations));
   if (points_per_block < 1) return fail("points_per_block", "must be >= 1");
+  if (solver_kind != TrackerSolver::kCeres && autodiff)
+    return fail("autodiff", std::string("true needs tracker.solver: ceres (") +
+                                TrackerSolverName(solver_kind) + " is analytic)");
+  if (solver_kind != TrackerSolver::kCeres && linear_solver != "dense_normal_cholesky")
+    return fail("linear_solver", "'" + linear_solver + "' needs tracker.solver: ceres (" +
+                                     TrackerSolverName(solver_kind) + " uses the normal equations)");
+  if (esvo_batch_size < 1)
+    return fail("esvo_batch_size", "must be >= 1, got " + std::to_string(esvo_batch_size));
   if (linear_solver != "dense_normal_cholesky" && linear_solver != "dense_qr")
     return fail("linear_solver", "must be dense_normal_cholesky or dense_qr, got '" + linear_solver + "'");
   if (!(function_tolerance >= 0.0)) return fail("function_tolerance", "must be >= 0");
@@ -71,6 +120,7 @@ Tracker::Tracker(const TrackerOptions& options) : options_(options) {
   if (!options_.Check(&why)) throw Error("tracker options: " + why);
   param_ = CreatePoseParameterization(options_.parameterization);
   loss_ = CreateLoss(options_.loss, options_.loss_scale);
+  CHECK(ParseTrackerSolver(options_.solver, &solver_));
 }
 
 Tracker::~Tracker() = default;
@@ -100,7 +150,8 @@ int Tracker::SelectPoints(const SemiDenseMap& map, const SE3& T_world_cam_init, 
 }
 
 TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
-                           const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref_init) const {
+                           const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref_init,
+                           const AlignmentNormalEquations* first) const {
   const CpuTimer timer;
   TrackResult res;
   res.T_cur_ref = T_cur_ref_init;
@@ -123,31 +174,64 @@ TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
 
   std::vector<double> x(param_->ambient_size());
   param_->FromPose(T_cur_ref_init, x.data());
-  ceres::Problem problem(AlignmentProblemOptions());
-  AlignmentCostOptions cost_options;
-  cost_options.points_per_block = options_.points_per_block;
-  cost_options.autodiff = options_.autodiff;
-  AddAlignmentResiduals(image, cam, points_ref, *param_, loss_.get(), cost_options, x.data(), &problem);
+  double cost_final = 0.0;
+  bool counted = false;  // points_valid / points_inlier at the solution already known
+  if (solver_ == TrackerSolver::kEsvoBatched) {
+    EsvoBatchedOptions eo;
+    eo.max_iterations = options_.max_iterations;
+    eo.parameter_tolerance = options_.parameter_tolerance;
+    eo.batch_size = options_.esvo_batch_size;
+    const LeanSolverSummary summary =
+        SolveAlignmentEsvoBatched(image, cam, points_ref, *param_, loss_.get(), eo, x.data());
+    rec.iterations = summary.iterations;
+    rec.cost_initial = summary.initial_cost;
+    rec.cost_final = cost_final = summary.final_cost;
+    rec.termination = summary.termination;
+    if (summary.termination == "FAILURE") return lose("solver failure: " + summary.message);
+  } else if (solver_ == TrackerSolver::kLean) {
+    LeanSolverOptions lo;
+    lo.max_iterations = options_.max_iterations;
+    lo.function_tolerance = options_.function_tolerance;
+    lo.parameter_tolerance = options_.parameter_tolerance;
+    lo.gradient_tolerance = 1e-12;
+    lo.initial_trust_region_radius = options_.initial_trust_region_radius;
+    lo.inlier_residual = options_.inlier_residual;
+    const LeanSolverSummary summary =
+        SolveAlignmentLean(image, cam, points_ref, *param_, loss_.get(), lo, x.data(), first);
+    rec.iterations = summary.iterations;
+    rec.cost_initial = summary.initial_cost;
+    rec.cost_final = cost_final = summary.final_cost;
+    rec.termination = summary.termination;
+    if (summary.termination == "FAILURE") return lose("solver failure: " + summary.message);
+    counted = summary.points_valid >= 0;
+    rec.points_valid = summary.points_valid;
+    rec.points_inlier = summary.points_inlier;
+  } else {
+    ceres::Problem problem(AlignmentProblemOptions());
+    AlignmentCostOptions cost_options;
+    cost_options.points_per_block = options_.points_per_block;
+    cost_options.autodiff = options_.autodiff;
+    AddAlignmentResiduals(image, cam, points_ref, *param_, loss_.get(), cost_options, x.data(), &problem);
 
-  ceres::Solver::Options so = AlignmentSolverOptions(options_.max_iterations);
-  so.linear_solver_type =
-      options_.linear_solver == "dense_qr" ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;
-  so.function_tolerance = options_.function_tolerance;
-  so.parameter_tolerance = options_.parameter_tolerance;
-  so.gradient_tolerance = 1e-12;
-  so.initial_trust_region_radius = options_.initial_trust_region_radius;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  rec.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
-  rec.cost_initial = summary.initial_cost;
-  rec.cost_final = summary.final_cost;
-  rec.termination = ceres::TerminationTypeToString(summary.termination_type);
-
-  if (summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE)
-    return lose("solver failure: " + summary.message);
+    ceres::Solver::Options so = AlignmentSolverOptions(options_.max_iterations);
+    so.linear_solver_type =
+        options_.linear_solver == "dense_qr" ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;
+    so.function_tolerance = options_.function_tolerance;
+    so.parameter_tolerance = options_.parameter_tolerance;
+    so.gradient_tolerance = 1e-12;
+    so.initial_trust_region_radius = options_.initial_trust_region_radius;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    rec.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
+    rec.cost_initial = summary.initial_cost;
+    rec.cost_final = cost_final = summary.final_cost;
+    rec.termination = ceres::TerminationTypeToString(summary.termination_type);
+    if (summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE)
+      return lose("solver failure: " + summary.message);
+  }
   const SE3 T = param_->ToPose(x.data());
   const bool finite =
-      T.translation().allFinite() && T.quaternion().coeffs().allFinite() && std::isfinite(summary.final_cost);
+      T.translation().allFinite() && T.quaternion().coeffs().allFinite() && std::isfinite(cost_final);
   if (!finite) return lose("non-finite solution");
   const SE3 delta = T * T_cur_ref_init.inverse();
   const double jump_m = delta.translation().norm();
@@ -158,8 +242,9 @@ TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
                   jump_deg, options_.max_jump_m, options_.max_jump_deg);
     return lose(buf);
   }
-  CountValidInliers(image, cam, points_ref, T, options_.inlier_residual, &rec.points_valid,
-                    &rec.points_inlier);
+  if (!counted)
+    CountValidInliers(image, cam, points_ref, T, options_.inlier_residual, &rec.points_valid,
+                      &rec.points_inlier);
   if (rec.points_valid < options_.min_valid_points)
     return lose("too few valid points at the solution (" + std::to_string(rec.points_valid) + " < " +
                 std::to_string(options_.min_valid_points) + ")");
@@ -173,6 +258,19 @@ TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
   res.T_cur_ref = T;
   rec.solve_ms = timer.ElapsedMs();
   return res;
+}
+
+void Tracker::Linearize(const TrackingImage& image, const PinholeCamera& cam,
+                        const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref,
+                        int canonical_batch_size, AlignmentNormalEquations* out) const {
+  CHECK(solver_ == TrackerSolver::kLean) << "Tracker::Linearize is the lean solver's first step";
+  std::vector<double> x(param_->ambient_size());
+  param_->FromPose(T_cur_ref, x.data());
+  LinearizeOptions lin;
+  lin.canonical_batch_size = canonical_batch_size;
+  lin.inlier_residual = options_.inlier_residual;
+  LinearizeAlignment(image, cam, points_ref.data(), static_cast<int>(points_ref.size()), *param_, loss_.get(),
+                     x.data(), lin, out);
 }
 
 TrackResult Tracker::Track(const TrackingImage& image, const SemiDenseMap& map, const SE3& T_world_cam_init,

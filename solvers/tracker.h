@@ -12,7 +12,11 @@
 // are drawn at random (partial Fisher-Yates with a splitmix64/mt19937_64
 // stream seeded by `seed`: same seed, same sample). Residuals and Jacobians
 // are costs/alignment_cost.h's; Ceres Levenberg-Marquardt with an explicit
-// dense linear solver, at most max_iterations iterations.
+// dense linear solver, at most max_iterations iterations; or (solver: lean)
+// the same Levenberg-Marquardt on the 6x6 normal equations
+// (solvers/lean_solver.h), which gives the same solution, iterations and
+// FrameRecord fields several times faster; or (solver: esvo_batched) ESVO's
+// cheaper scheme of one step per batch of esvo_batch_size points.
 //
 // Failure (reported, never a silently wrong pose): fewer than
 // min_valid_points candidates, or valid points at the solution; fewer than
@@ -34,13 +38,27 @@
 #include "core/geometry.h"
 #include "core/map.h"
 #include "core/random.h"
+#include "costs/alignment_cost.h"
 #include "costs/pose_parameterization.h"
 #include "representations/tracking_image.h"
 #include "solvers/frame_record.h"
 
 namespace evtrack {
 
+// The solver behind Tracker::Solve (tracker.solver). To add one: an enum
+// value, its name in kTrackerSolverNames (tracker.cc) and its branch in Solve.
+enum class TrackerSolver {
+  kCeres,        // ceres::Solve on the AlignmentCost residual blocks: the reference, any cost
+  kLean,         // solvers/lean_solver.h: the same LM on the 6x6 normal equations, no Ceres machinery
+  kEsvoBatched,  // solvers/lean_solver.h: ESVO's scheme, one step per batch of esvo_batch_size points
+};
+const char* TrackerSolverName(TrackerSolver s);
+bool ParseTrackerSolver(const std::string& name, TrackerSolver* s);
+std::vector<std::string> TrackerSolverNames();
+
 struct TrackerOptions {
+  std::string solver = "ceres";             // ceres | lean | esvo_batched (TrackerSolver)
+  int esvo_batch_size = 300;                // points per step of esvo_batched (ESVO: 300)
   std::string parameterization = "cayley";  // se3 | so3xr3 | euler | cayley
   std::string loss = "huber";               // none | huber | cauchy | tukey | softl1 | arctan
   double loss_scale = 50.0;                 // intensity units
@@ -62,6 +80,8 @@ struct TrackerOptions {
 
   template <class Self, class V>
   static void Fields(Self& s, V&& v) {
+    v("solver", s.solver);
+    v("esvo_batch_size", s.esvo_batch_size);
     v("parameterization", s.parameterization);
     v("loss", s.loss);
     v("loss_scale", s.loss_scale);
@@ -108,8 +128,21 @@ class Tracker {
                    SE3* T_cur_ref_init) const;
 
   // Solves on the given (already sampled, valid at the initial pose) points.
+  // first: optional normal equations at T_cur_ref_init on `image` (lean
+  // solver only; ignored by Ceres), e.g. those the degeneracy check used.
   TrackResult Solve(const TrackingImage& image, const PinholeCamera& cam,
-                    const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref_init) const;
+                    const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref_init,
+                    const AlignmentNormalEquations* first = nullptr) const;
+  TrackerSolver solver() const { return solver_; }
+
+  // The lean solver's first linearisation at T_cur_ref (this tracker's
+  // parameterization and loss), with the unweighted canonical batches of
+  // canonical_batch_size points the degeneracy check needs
+  // (DegeneracyFromBatches): one pass gives both ("lambda for free"); hand it
+  // to Solve as `first`. Only for solver() == kLean (CHECK).
+  void Linearize(const TrackingImage& image, const PinholeCamera& cam,
+                 const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref,
+                 int canonical_batch_size, AlignmentNormalEquations* out) const;
 
   // SelectPoints + Solve. *T_world_cam is the tracked pose (initial guess if lost).
   TrackResult Track(const TrackingImage& image, const SemiDenseMap& map, const SE3& T_world_cam_init,
@@ -119,6 +152,7 @@ class Tracker {
   TrackerOptions options_;
   std::unique_ptr<PoseParameterization> param_;
   std::unique_ptr<ceres::LossFunction> loss_;
+  TrackerSolver solver_ = TrackerSolver::kCeres;
 };
 
 // Counts points valid (inside the mask, z > kMinDepth) and inliers

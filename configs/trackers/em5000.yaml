@@ -18,6 +18,9 @@ representations:
     stamp: frame        # pose stamped at the frame time
     trigger: rate       # built at the tracking rate
 tracker:
+  solver: ceres               # ceres (the reference) | lean (the same LM on the 6x6 normal equations: fast)
+                              # | esvo_batched (ESVO's scheme: one step per batch); solvers/lean_solver.h
+  esvo_batch_size: 300        # points per step of esvo_batched (ESVO: 300)
   parameterization: cayley    # se3 | so3xr3 | euler | cayley (ESVO's)
   loss: huber                 # none | huber | cauchy | tukey | softl1 | arctan
   loss_scale: 50.0            # intensity units (ESVO: Huber 50)

@@ -11,7 +11,10 @@ YAML::Node Estimator::ToYaml() const {
 }
 
 void PerFrameEstimator::Estimate(const SemiDenseMap& map, const PinholeCamera& cam, Frame* frame) {
-  const TrackResult tr = tracker_.Solve(*frame->image(), cam, frame->points_ref, frame->T_cur_ref_init);
+  const AlignmentNormalEquations* first =
+      frame->kind == RepresentationKind::kTs ? frame->ts_linearization.get() : nullptr;
+  const TrackResult tr =
+      tracker_.Solve(*frame->image(), cam, frame->points_ref, frame->T_cur_ref_init, first);
   FrameRecord& rec = frame->record;
   rec.iterations = tr.record.iterations;
   rec.cost_initial = tr.record.cost_initial;

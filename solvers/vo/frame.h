@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/geometry.h"
+#include "costs/alignment_cost.h"
 #include "representations/tracking_image.h"
 #include "solvers/frame_record.h"
 #include "solvers/representation_policy.h"
@@ -28,6 +29,9 @@ struct Frame {
   // T_cur_ref = T_world_cam_init^-1 * map.T_world_ref.
   std::vector<Eigen::Vector3d> points_ref;
   SE3 T_cur_ref_init;
+  // tracker.solver lean: its first linearisation on `ts` at T_cur_ref_init,
+  // computed once for the degeneracy check and the solve (Tracker::Linearize).
+  std::shared_ptr<const AlignmentNormalEquations> ts_linearization;
   FrameRecord record;
 };
 

@@ -49,6 +49,8 @@ Odometry::Odometry(const Sequence& seq, const TrackerConfig& config, const Odome
     ts_right_ = CreateRepresentation("ts", &r, rig_, CameraSide::kRight);
   }
   motion_ = CreateMotionModel(config_.tracker.motion_model);
+  if (config_.tracker.solver == TrackerSolverName(TrackerSolver::kLean))
+    linearizer_ = std::make_unique<Tracker>(config_.tracker);
   {
     YamlReader r = config_.EstimatorReader();
     estimator_ = CreateEstimator(config_.estimator_name, &r, config_.tracker);
@@ -249,7 +251,19 @@ Status Odometry::Tick(int64_t t, const Frame** frame_out) {
                   MixSeed(options_.seed, static_cast<uint64_t>(k_)), &f.points_ref, &f.T_cur_ref_init);
   const double select_ms = timer.ElapsedMs();
   timer.Restart();
-  const DegeneracyResult deg = analyzer_.Analyze(*f.ts, rig_.rectified, f.points_ref, f.T_cur_ref_init);
+  DegeneracyResult deg;
+  if (linearizer_) {
+    // Lambda for free: the lean solve's first normal equations carry the
+    // degeneracy check's per-batch terms.
+    auto ne = std::make_shared<AlignmentNormalEquations>();
+    linearizer_->Linearize(*f.ts, rig_.rectified, f.points_ref, f.T_cur_ref_init, analyzer_.batch_size(),
+                           ne.get());
+    deg = DegeneracyFromBatches(ne->H_canonical_batches, analyzer_.batch_size(),
+                                static_cast<int>(f.points_ref.size()), ne->points_valid);
+    f.ts_linearization = std::move(ne);
+  } else {
+    deg = analyzer_.Analyze(*f.ts, rig_.rectified, f.points_ref, f.T_cur_ref_init);
+  }
   rec.degeneracy_ms = timer.ElapsedMs();
   rec.lambda_canonical = deg.lambda_canonical;
   rec.lambda_esvo = deg.lambda_esvo;

@@ -125,6 +125,7 @@ class Odometry {
   std::unique_ptr<MotionModel> motion_;
   std::unique_ptr<Estimator> estimator_;
   DegeneracyAnalyzer analyzer_;
+  std::unique_ptr<Tracker> linearizer_;  // tracker.solver lean: first linearisation + lambda in one pass
   std::unique_ptr<EventSource> left_, right_;
   SE3 T_rect_raw_;  // rectified <- raw left camera
 

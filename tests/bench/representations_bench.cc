@@ -17,12 +17,13 @@ namespace {
 
 constexpr int kW = 346, kH = 260;
 
-StereoRig Rig() { return StereoRig::Rectified(kW, kH, 200, 173, 130, 0.15); }
+StereoRig Rig(int w = kW, int h = kH) { return StereoRig::Rectified(w, h, 200, w / 2.0, h / 2.0, 0.15); }
 
-// `n` events uniformly over the image and over [t0, t0 + span), fixed seed.
-EventStream RandomEvents(size_t n, int64_t t0_ns, int64_t span_ns, uint32_t seed = 7) {
+// `n` events uniformly over a w x h image and over [t0, t0 + span), fixed seed.
+EventStream RandomEvents(size_t n, int64_t t0_ns, int64_t span_ns, uint32_t seed = 7, int w = kW,
+                         int h = kH) {
   std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> ux(0, kW - 1), uy(0, kH - 1), up(0, 1);
+  std::uniform_int_distribution<int> ux(0, w - 1), uy(0, h - 1), up(0, 1);
   std::vector<int64_t> t(n);
   std::uniform_int_distribution<int64_t> ut(0, span_ns - 1);
   for (auto& v : t) v = t0_ns + ut(rng);
@@ -33,11 +34,13 @@ EventStream RandomEvents(size_t n, int64_t t0_ns, int64_t span_ns, uint32_t seed
   return s;
 }
 
-// Full TS tracking image per frame; every pixel has a recent event (worst
-// case: every pixel goes through exp).
+// Full TS tracking image per frame (decay + 5x5 blur + negative, one fused
+// pass); every pixel has a recent event (worst case: every pixel goes
+// through exp). Args: width, height (346x260 DAVIS346 / simu, 1280x720 HD).
 void BM_TimeSurfaceTrackingImage(benchmark::State& state) {
-  TimeSurface ts(Rig(), CameraSide::kLeft);
-  const EventStream ev = RandomEvents(400000, 0, 100 * kNsPerMs);
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  TimeSurface ts(Rig(w, h), CameraSide::kLeft);
+  const EventStream ev = RandomEvents(static_cast<size_t>(4.5 * w * h), 0, 100 * kNsPerMs, 7, w, h);
   ts.AddEvents(ev.All());
   int64_t t = 100 * kNsPerMs;
   for (auto _ : state) {
@@ -46,9 +49,9 @@ void BM_TimeSurfaceTrackingImage(benchmark::State& state) {
     t += 10 * kNsPerMs;
     if (t > 500 * kNsPerMs) t = 100 * kNsPerMs;
   }
-  state.SetLabel("346x260, blur 5x5");
+  state.SetLabel(std::to_string(w) + "x" + std::to_string(h) + ", blur 5x5");
 }
-BENCHMARK(BM_TimeSurfaceTrackingImage)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TimeSurfaceTrackingImage)->Args({kW, kH})->Args({1280, 720})->Unit(benchmark::kMicrosecond);
 
 void BM_TimeSurfacePositiveOnly(benchmark::State& state) {
   TimeSurface ts(Rig(), CameraSide::kLeft);

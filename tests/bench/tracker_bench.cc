@@ -33,12 +33,15 @@ const Frame& TheFrame() {
   return f;
 }
 
-void TrackFrame(benchmark::State& state, bool autodiff, const std::string& param, int points_per_block) {
+void TrackFrame(benchmark::State& state, bool autodiff, const std::string& param, int points_per_block,
+                const std::string& solver = "ceres", bool zero_tolerances = false) {
   const Frame& f = TheFrame();
   TrackerOptions o;
+  o.solver = solver;
   o.autodiff = autodiff;
   o.parameterization = param;
   o.points_per_block = points_per_block;
+  if (zero_tolerances) o.function_tolerance = o.parameter_tolerance = 0.0;
   const Tracker tracker(o);
   std::vector<Eigen::Vector3d> sample;
   SE3 T_cur_ref;
@@ -62,7 +65,43 @@ void TrackFrame(benchmark::State& state, bool autodiff, const std::string& param
   state.counters["points"] = static_cast<double>(sample.size());
 }
 
+// Like for like (issue 14): the same frame, both solvers exactly 10
+// iterations (tolerances zero); the ratio of the two is the lean speed-up.
+void BM_TrackFrameCeres(benchmark::State& s) { TrackFrame(s, false, "cayley", 50, "ceres", true); }
+void BM_TrackFrameLean(benchmark::State& s) { TrackFrame(s, false, "cayley", 50, "lean", true); }
+BENCHMARK(BM_TrackFrameCeres)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackFrameLean)->Unit(benchmark::kMillisecond);
+// The lean solve starting from the normal equations of the degeneracy check
+// (lambda for free): check + solve, against BM_TrackFrameLean + BM_DegeneracyCheck2000.
+void BM_TrackFrameLeanWithDegeneracy(benchmark::State& state) {
+  const Frame& f = TheFrame();
+  TrackerOptions o;
+  o.solver = "lean";
+  o.function_tolerance = o.parameter_tolerance = 0.0;
+  const Tracker tracker(o);
+  std::vector<Eigen::Vector3d> sample;
+  SE3 T_cur_ref;
+  tracker.SelectPoints(f.map, f.T_init.inverse(), f.cam, *f.img, 1, &sample, &T_cur_ref);
+  AlignmentNormalEquations ne;
+  for (auto _ : state) {
+    tracker.Linearize(*f.img, f.cam, sample, T_cur_ref, 300, &ne);
+    const DegeneracyResult d =
+        DegeneracyFromBatches(ne.H_canonical_batches, 300, static_cast<int>(sample.size()), ne.points_valid);
+    benchmark::DoNotOptimize(d.lambda_esvo);
+    const TrackResult r = tracker.Solve(*f.img, f.cam, sample, T_cur_ref, &ne);
+    benchmark::DoNotOptimize(r.T_cur_ref);
+  }
+}
+BENCHMARK(BM_TrackFrameLeanWithDegeneracy)->Unit(benchmark::kMillisecond);
+
 void BM_TrackFrameAnalytic(benchmark::State& s) { TrackFrame(s, false, "cayley", 50); }
+void BM_TrackFrameLeanDefaultTolerances(benchmark::State& s) { TrackFrame(s, false, "cayley", 50, "lean"); }
+BENCHMARK(BM_TrackFrameLeanDefaultTolerances)->Unit(benchmark::kMillisecond);
+// ESVO's scheme: 10 steps on batches of 300 points (tolerance zero).
+void BM_TrackFrameEsvoBatched(benchmark::State& s) {
+  TrackFrame(s, false, "cayley", 50, "esvo_batched", true);
+}
+BENCHMARK(BM_TrackFrameEsvoBatched)->Unit(benchmark::kMillisecond);
 void BM_TrackFrameAutodiff(benchmark::State& s) { TrackFrame(s, true, "cayley", 50); }
 void BM_TrackFrameAnalyticSe3(benchmark::State& s) { TrackFrame(s, false, "se3", 50); }
 void BM_TrackFrameAnalyticOneBlockPerPoint(benchmark::State& s) { TrackFrame(s, false, "cayley", 1); }

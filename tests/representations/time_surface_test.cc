@@ -204,5 +204,71 @@ TEST(TimeSurface, ExpMatchesClosedFormOverTheWholeRange) {
   EXPECT_LT(worst, 5e-7);
 }
 
+TEST(TimeSurface, ExpNegRelativeErrorBoundOnADenseGrid) {
+  double worst = 0;
+  for (int i = 0; i <= 2400000; ++i) {
+    const double a = 24.0 * i / 2400000.0;
+    const double e = std::exp(-a);
+    worst = std::max(worst, std::abs(TimeSurfaceExpNeg(a) - e) / e);
+  }
+  EXPECT_LT(worst, 3e-7);
+  EXPECT_EQ(TimeSurfaceExpNeg(0.0), 1.0f);
+}
+
+// The fused Build (decay -> ring of blurred rows -> negative) gives the same
+// bits as the separate passes, for every kernel size and images shorter
+// than the kernel.
+TEST(TimeSurface, FusedBuildEqualsSeparatePassesBitForBit) {
+  for (const int kernel : {1, 3, 5, 7, 9}) {
+    for (const auto& wh : {std::pair<int, int>{40, 30}, std::pair<int, int>{13, 3}}) {
+      const StereoRig rig =
+          StereoRig::Rectified(wh.first, wh.second, 50, wh.first / 2.0, wh.second / 2.0, 0.1);
+      TimeSurfaceOptions o;
+      o.blur_kernel = kernel;
+      TimeSurface ts(rig, CameraSide::kLeft, o);
+      EventStream s;
+      uint64_t z = 12345;
+      for (int i = 0; i < 500; ++i) {
+        z = z * 6364136223846793005ULL + 1442695040888963407ULL;
+        s.Append(static_cast<uint16_t>((z >> 33) % wh.first), static_cast<uint16_t>((z >> 45) % wh.second),
+                 i * 100 * kNsPerUs, static_cast<uint8_t>(i & 1));
+      }
+      ts.AddEvents(s.All());
+      const int64_t t = 60 * kNsPerMs;
+      const auto img = ts.Build(t);
+      const std::vector<float> pos = ts.BuildPositive(t);
+      // Naive separable reference, same tap order, reflect-101 borders.
+      const int W = wh.first, H = wh.second, r = kernel / 2;
+      const std::vector<float> k = GaussianKernel(kernel, 0.0);
+      auto refl = [](int i, int n) {
+        while (n > 1 && (i < 0 || i >= n)) i = i < 0 ? -i : 2 * n - 2 - i;
+        return n == 1 ? 0 : i;
+      };
+      std::vector<float> tmp(pos.size()), ref(pos.size());
+      for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+          float acc = k[0] * pos[y * W + refl(x - r, W)];
+          for (int j = 1; j < kernel; ++j) acc += k[j] * pos[y * W + refl(x + j - r, W)];
+          tmp[y * W + x] = acc;
+        }
+      for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+          float acc = k[0] * tmp[refl(y - r, H) * W + x];
+          for (int j = 1; j < kernel; ++j) acc += k[j] * tmp[refl(y + j - r, H) * W + x];
+          ref[y * W + x] = 255.f - acc;
+        }
+      ASSERT_EQ(img->values().size(), ref.size());
+      GaussianBlurNegative sep_blur(W, H, kernel, 0.0);
+      std::vector<float> sep(pos.size());
+      sep_blur.BlurNegative(pos.data(), sep.data());
+      for (size_t i = 0; i < ref.size(); ++i)
+        ASSERT_EQ(img->values()[i], sep[i]) << "fused vs BlurNegative: kernel " << kernel << " px " << i;
+      for (size_t i = 0; i < ref.size(); ++i)
+        ASSERT_EQ(img->values()[i], ref[i])
+            << "kernel " << kernel << " " << wh.first << "x" << wh.second << " px " << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace evtrack
