@@ -149,6 +149,11 @@ Status StereoRig::ComputeRectification() {
     return Status::Ok();
   }
   EVTRACK_RETURN_IF_ERROR(right.Check());
+  // OpenCV asserts (throws) on these; a calibration file can hold them.
+  if (!T_right_left.matrix().allFinite())
+    return Status::Error("stereo rig: T_right_left has non-finite entries");
+  if (!(T_right_left.translation().norm() > 0))
+    return Status::Error("stereo rig: T_right_left has no translation (the cameras coincide: no baseline)");
   cv::Mat K1, K2, R, T;
   cv::eigen2cv(left.K(), K1);
   cv::eigen2cv(right.K(), K2);
@@ -163,12 +168,16 @@ Status StereoRig::ComputeRectification() {
     if (c.coeffs.empty()) d = cv::Mat::zeros(1, 4, CV_64F);
     return d;
   };
-  if (fisheye) {
-    cv::fisheye::stereoRectify(K1, dist(left), K2, dist(right), size, R, T, R1, R2, P1, P2, Q,
-                               cv::CALIB_ZERO_DISPARITY, size, 0.0, 1.0);
-  } else {
-    cv::stereoRectify(K1, dist(left), K2, dist(right), size, R, T, R1, R2, P1, P2, Q,
-                      cv::CALIB_ZERO_DISPARITY, 0.0, size);
+  try {
+    if (fisheye) {
+      cv::fisheye::stereoRectify(K1, dist(left), K2, dist(right), size, R, T, R1, R2, P1, P2, Q,
+                                 cv::CALIB_ZERO_DISPARITY, size, 0.0, 1.0);
+    } else {
+      cv::stereoRectify(K1, dist(left), K2, dist(right), size, R, T, R1, R2, P1, P2, Q,
+                        cv::CALIB_ZERO_DISPARITY, 0.0, size);
+    }
+  } catch (const cv::Exception& e) {
+    return Status::Error(std::string("stereo rectification failed: ") + e.what());
   }
   cv::cv2eigen(R1, R_rect_left);
   cv::cv2eigen(R2, R_rect_right);

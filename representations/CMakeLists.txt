@@ -8,5 +8,12 @@ target_include_directories(evtrack_representations PRIVATE ${OpenCV_INCLUDE_DIRS
 # -ffp-contract=off: GCC contracts a*b+c into FMA in C++ even with -std=c++17,
 # so the AVX2 clones (target_clones) would round differently from the
 # baseline ones; without contraction every machine gives the same bits.
-set_source_files_properties(image_ops.cc time_surface.cc event_map.cc
-                            PROPERTIES COMPILE_OPTIONS "-fvect-cost-model=dynamic;-fno-trapping-math;-ffp-contract=off")
+# (The vectoriser cost model is GCC's option; clang, used by the sanitizer
+# build, gets the other two.)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(image_ops.cc time_surface.cc event_map.cc
+                              PROPERTIES COMPILE_OPTIONS "-fvect-cost-model=dynamic;-fno-trapping-math;-ffp-contract=off")
+else()
+  set_source_files_properties(image_ops.cc time_surface.cc event_map.cc
+                              PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
+endif()

@@ -321,9 +321,17 @@ Status DecompressAedat4(int compression, const uint8_t* data, size_t size, const
   if (compression == 3 || compression == 4) {
     const unsigned long long n = ZSTD_getFrameContentSize(data, size);
     if (n == ZSTD_CONTENTSIZE_ERROR) return Status::Error(where + ": not a zstd frame");
-    if (n != ZSTD_CONTENTSIZE_UNKNOWN) {
-      if (n > kMaxPacketBytes)
-        return Status::Error(where + ": zstd packet claims " + std::to_string(n) + " bytes");
+    if (n != ZSTD_CONTENTSIZE_UNKNOWN && n > kMaxPacketBytes)
+      return Status::Error(where + ": zstd packet claims " + std::to_string(n) + " bytes");
+    // zstd stores at most 128 KiB per 4-byte (RLE) block: a frame claiming
+    // more is damaged (and zstd would allocate a window of the claimed size).
+    if (n != ZSTD_CONTENTSIZE_UNKNOWN && n > uint64_t{size} * 32768)
+      return Status::Error(where + ": zstd frame of " + std::to_string(size) + " bytes claims " +
+                           std::to_string(n) + " bytes of content (damaged frame header)");
+    // The declared size is allocated at once only when the frame could
+    // plausibly hold it; a larger claim (a damaged header) is decompressed
+    // by the streaming path, whose buffer grows with the real output.
+    if (n != ZSTD_CONTENTSIZE_UNKNOWN && n <= std::max<uint64_t>(uint64_t{size} * 64, 1 << 20)) {
       out->resize(n);
       const size_t r = ZSTD_decompress(out->data(), out->size(), data, size);
       if (ZSTD_isError(r))

@@ -62,6 +62,13 @@ Status CheckDataset(Id ds, const std::string& file_name, const std::string& name
   if (want_float ? cls != H5T_FLOAT : cls != H5T_INTEGER)
     return Status::Error(file_name + ": dataset '" + name + "' has the wrong type (expected " +
                          (want_float ? "floating point" : "integer") + ")");
+  // Any other size is a damaged type message: libhdf5 1.10 converting from,
+  // e.g., a 16388-byte float writes past its own buffer (found by tests/fuzz).
+  const size_t bytes = H5Tget_size(type.get());
+  if (want_float ? (bytes != 4 && bytes != 8) : (bytes != 1 && bytes != 2 && bytes != 4 && bytes != 8))
+    return Status::Error(file_name + ": dataset '" + name + "' has a " + std::to_string(bytes) + "-byte " +
+                         (want_float ? "floating-point type (expected 4 or 8 bytes)"
+                                     : "integer type (expected 1, 2, 4 or 8 bytes)"));
   Handle space(H5Dget_space(ds), H5Sclose);
   const int r = H5Sget_simple_extent_ndims(space.get());
   if (r != rank)

@@ -10,8 +10,10 @@
 #include <cmath>
 #include <fstream>
 
+#include "core/io/aedat4.h"
 #include "core/io/dataset_config.h"
 #include "core/io/ecd.h"
+#include "core/io/event_h5_datasets.h"
 #include "core/io/h5_depth.h"
 #include "core/io/h5_events.h"
 #include "core/io/mvsec.h"
@@ -315,6 +317,91 @@ TEST(ReaderPolicyBag, MessagesOlderThanDeliveredEventsAreAnError) {
   ASSERT_GE(all.size(), 6u);
   EXPECT_TRUE(all.IsTimeSorted());  // the overlapping pair came out merged
   EXPECT_EQ(all[1].t_ns, kNsPerSec + 500);
+}
+
+// The readers that landed after the policy (AEDAT4, TUM-VIE, M3ED) follow it.
+EventStream PolicyEvents(const std::vector<int64_t>& t_us, uint16_t x_last = 3) {
+  EventStream ev;
+  for (size_t i = 0; i < t_us.size(); ++i)
+    ev.Append(i + 1 == t_us.size() ? x_last : 1, 2, t_us[i] * 1000, i % 2 == 0);
+  return ev;
+}
+
+std::unique_ptr<EventSource> OpenLeft(const std::string& path, Status* st, int64_t* t0) {
+  std::unique_ptr<Sequence> seq;
+  *st = OpenSequence(path, SequenceOpenOptions(), &seq);
+  if (!st->ok()) return nullptr;
+  std::unique_ptr<EventSource> src;
+  *st = seq->OpenEvents(CameraSide::kLeft, &src);
+  *t0 = seq->t_begin_ns();
+  return src;
+}
+
+TEST(ReaderPolicyAedat4, BackwardsIsAnErrorNamingThePacketStrayStampCostsOneStepDuplicatesKept) {
+  const int64_t t0 = 1700000000000000LL;  // us
+  std::vector<int64_t> t;
+  for (int i = 0; i < 40; ++i) t.push_back(t0 + 1000 * (i / 2));  // pairs of equal stamps
+  t.push_back(t0 + 3000LL * 86400 * 1000000);                     // one stamp 3000 days ahead
+  const std::string a = TempPath("stray.aedat4");
+  ASSERT_TRUE(WriteAedat4Events(a, 1, PolicyEvents(t), nullptr, 346, 260, 8).ok());
+  Status st;
+  int64_t begin;
+  std::unique_ptr<EventSource> src = OpenLeft(a, &st, &begin);
+  ASSERT_TRUE(st.ok()) << st.message();
+  EventStream all;
+  int reads;
+  ASSERT_TRUE(DrainCounting(src.get(), begin, &all, &reads).ok());
+  ASSERT_EQ(all.size(), t.size());
+  EXPECT_EQ(all[0].t_ns, all[1].t_ns);
+  EXPECT_LE(reads, 8);   // 3000 days in 0.5 s steps would be 518 million
+  t.back() = t0 + 5000;  // now backwards, in the last packet
+  const std::string b = TempPath("back.aedat4");
+  ASSERT_TRUE(WriteAedat4Events(b, 3, PolicyEvents(t), nullptr, 346, 260, 8).ok());
+  src = OpenLeft(b, &st, &begin);
+  if (st.ok()) st = DrainCounting(src.get(), begin, &all, &reads);
+  EXPECT_THAT(st.message(), HasSubstr(b + ": packet at byte "));
+  EXPECT_THAT(st.message(), HasSubstr("goes back in time"));
+  t.back() = t0 + 50000;  // in order, but outside the 346 x 260 sensor
+  const std::string c = TempPath("outside.aedat4");
+  ASSERT_TRUE(WriteAedat4Events(c, 0, PolicyEvents(t, 346), nullptr, 346, 260, 8).ok());
+  src = OpenLeft(c, &st, &begin);
+  if (st.ok()) st = DrainCounting(src.get(), begin, &all, &reads);
+  EXPECT_THAT(st.message(), HasSubstr("pixel (346, 2) outside the 346 x 260 sensor"));
+}
+
+TEST(ReaderPolicyEventH5Layouts, TumvieAndM3edNameTheirDatasetWhenBackwardsAndJumpStrayStamps) {
+  std::vector<int64_t> t;
+  for (int i = 0; i < 30; ++i) t.push_back(1000 + 100 * (i / 3));
+  t.push_back(1000 + 3000LL * 86400 * 1000000);  // 3000 days ahead
+  const std::string m = TempPath("seq_data.h5");
+  const EventStream ok = PolicyEvents(t);
+  ASSERT_TRUE(WriteLayoutH5Events(m, {{M3edEventLayout(CameraSide::kLeft), &ok}}, true).ok());
+  std::unique_ptr<Sequence> seq;
+  DatasetConfig mono;
+  ASSERT_TRUE(LoadDatasetConfig(std::string(EVTRACK_SOURCE_DIR) + "/configs/datasets/m3ed.yaml", &mono).ok());
+  Status st = OpenM3edSequence(m, mono, &seq);
+  ASSERT_TRUE(st.ok()) << st.message();
+  std::unique_ptr<EventSource> src;
+  ASSERT_TRUE(seq->OpenEvents(CameraSide::kLeft, &src).ok());
+  EventStream all;
+  int reads;
+  ASSERT_TRUE(DrainCounting(src.get(), seq->t_begin_ns(), &all, &reads).ok());
+  EXPECT_EQ(all.size(), t.size());
+  EXPECT_LE(reads, 6);
+  t.back() = t[t.size() - 2];  // (the writer indexes every millisecond)
+  t[20] = 900;                 // backwards (TUM-VIE layout: events/t)
+  const std::string v = TempPath("seq-events_left.h5");
+  const EventStream back = PolicyEvents(t);
+  ASSERT_TRUE(WriteLayoutH5Events(v, {{H5EventLayout(), &back}}, false).ok());
+  DatasetConfig tumvie;
+  ASSERT_TRUE(
+      LoadDatasetConfig(std::string(EVTRACK_SOURCE_DIR) + "/configs/datasets/tumvie.yaml", &tumvie).ok());
+  st = OpenTumvieSequence(v, tumvie, &seq);
+  if (st.ok()) {
+    ASSERT_TRUE(seq->OpenEvents(CameraSide::kLeft, &src).ok());
+    st = DrainCounting(src.get(), seq->t_begin_ns(), &all, &reads);
+  }
+  EXPECT_THAT(st.message(), HasSubstr(v + ": dataset 'events/t' is not time-sorted"));
 }
 
 }  // namespace

@@ -1,0 +1,123 @@
+// Inputs that crashed, hung or leaked under the fuzz harnesses (tests/fuzz/
+// regressions/), read through the library as a user's file would be: each
+// gives a clear error (the Fuzz.* ctests of the sanitizer build also run them
+// through the harnesses).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define EVTRACK_TEST_LSAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define EVTRACK_TEST_LSAN 1
+#endif
+#endif
+#ifdef EVTRACK_TEST_LSAN
+#include <sanitizer/lsan_interface.h>
+#endif
+
+#include <cmath>
+#include <vector>
+
+#include "core/io/aedat4.h"
+#include "core/io/event_h5_datasets.h"
+#include "core/io/h5_depth.h"
+#include "core/io/h5_events.h"
+
+namespace evtrack {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Allocations made while one of these lives are not reported as leaks
+// (LeakSanitizer builds; nothing otherwise).
+#ifdef EVTRACK_TEST_LSAN
+using LeakCheckOff = __lsan::ScopedDisabler;
+#else
+struct LeakCheckOff {
+  LeakCheckOff() {}
+};
+#endif
+
+std::string Regression(const std::string& rel) {
+  return std::string(EVTRACK_SOURCE_DIR) + "/tests/fuzz/regressions/" + rel;
+}
+
+TEST(FuzzRegression, DepthWithAnAbsurdFloatSizeIsRefused) {
+  // The depth dataset's float type damaged to 16388 bytes: libhdf5 1.10's
+  // conversion to float32 wrote past its own buffer (fuzz_h5_depth).
+  const std::string p = Regression("h5_depth/crash-hdf5-float-size-overflow");
+  std::unique_ptr<H5DepthReader> r;
+  const Status s = H5DepthReader::Open(p, &r);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr(p + ": dataset 'depth' has a 16388-byte floating-point type"));
+}
+
+TEST(FuzzRegression, DamagedLayoutMessagesAreErrorsNamingTheFile) {
+  // libhdf5 leaks inside H5Dopen2 on these (suppressed by function in
+  // tests/fuzz/lsan.supp, which the Fuzz.h5_* tests check with full stacks;
+  // here, with ASan's fast unwinder, libhdf5's frames are not seen).
+  LeakCheckOff off;
+  std::unique_ptr<H5DepthReader> d;
+  const std::string pd = Regression("h5_depth/leak-hdf5-layout-message");
+  EXPECT_THAT(H5DepthReader::Open(pd, &d).message(), HasSubstr(pd + ": "));
+  std::unique_ptr<H5EventReader> e;
+  const std::string pe = Regression("h5_events/leak-hdf5-layout-message");
+  EXPECT_THAT(H5EventReader::Open(pe, &e).message(), HasSubstr(pe + ": "));
+}
+
+long PeakRssKiB() {
+  rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+TEST(FuzzRegression, Aedat4ZstdFrameClaimingHugeContentDoesNotAllocateIt) {
+  // A 13-byte zstd frame header claiming 0x2fb528ff bytes (~800 MB) of
+  // content: the reader allocated (and zeroed) all of it before finding the
+  // frame damaged, > 1 s and ~800 MB per packet (fuzz_aedat4_packet).
+  const uint8_t frame[] = {0x28, 0xb5, 0x2f, 0xfd, 0x96, 0xa4, 0x00, 0xff, 0xff, 0x28, 0xb5, 0x2f, 0x00};
+  const long before = PeakRssKiB();
+  std::vector<uint8_t> out;
+  const Status s = DecompressAedat4(3, frame, sizeof(frame), "f.aedat4: packet at byte 40", &out);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(),
+              HasSubstr("f.aedat4: packet at byte 40: zstd frame of 13 bytes claims 800401663 bytes"));
+  // The same claim in a single-segment header (the window = the content):
+  // zstd itself allocated an ~80 MB window (1.4 s under ASan).
+  const uint8_t single[] = {0x28, 0xb5, 0x2f, 0xfd, 0xe0, 0x5b, 0xea, 0xfc, 0x04, 0, 0, 0, 0, 0};
+  EXPECT_FALSE(DecompressAedat4(3, single, sizeof(single), "f.aedat4", &out).ok());
+  EXPECT_LT(PeakRssKiB() - before, 64 * 1024) << "peak RSS grew by more than 64 MiB";
+}
+
+TEST(FuzzRegression, M3edNonFiniteExtrinsicsAreAnErrorNotAnAbort) {
+  // A calibration dataset damaged so that T_right_left holds NaN: OpenCV's
+  // stereoRectify asserted (threw) and the program aborted (fuzz_m3ed).
+  const std::string p = Regression("m3ed/crash-opencv-nonfinite-extrinsics.h5");
+  std::unique_ptr<Sequence> seq;
+  const Status s = OpenM3edSequence(p, DatasetConfig(), &seq);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr(p + ": stereo rig: T_right_left has non-finite entries"));
+}
+
+TEST(FuzzRegression, StereoRectificationRefusesWhatOpenCvAssertsOn) {
+  StereoRig rig = StereoRig();
+  rig.has_right = true;
+  for (PinholeCamera* c : {&rig.left, &rig.right}) {
+    c->width = 346, c->height = 260, c->fx = c->fy = 200, c->cx = 173, c->cy = 130;
+  }
+  rig.T_right_left = SE3();
+  Status s = rig.ComputeRectification();
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("no translation"));
+  rig.T_right_left = SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(std::nan(""), 0, 0));
+  s = rig.ComputeRectification();
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("non-finite"));
+  rig.T_right_left = SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-0.1, 0, 0));
+  EXPECT_TRUE(rig.ComputeRectification().ok());
+}
+
+}  // namespace
+}  // namespace evtrack
