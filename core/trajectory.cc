@@ -18,7 +18,13 @@ void Trajectory::SortByTime() {
 }
 
 double Trajectory::DurationSec() const {
-  return poses_.size() < 2 ? 0.0 : NsToSec(poses_.back().t_ns - poses_.front().t_ns);
+  if (poses_.size() < 2) return 0.0;
+  // Stamps of the readers' range (+-9.2e9 s) can differ by more than int64
+  // holds (found by tests/fuzz): then the difference is taken in double.
+  int64_t d;
+  if (__builtin_sub_overflow(poses_.back().t_ns, poses_.front().t_ns, &d))
+    return (static_cast<double>(poses_.back().t_ns) - static_cast<double>(poses_.front().t_ns)) * 1e-9;
+  return NsToSec(d);
 }
 
 double Trajectory::PathLengthM() const {

@@ -37,6 +37,17 @@ bool FlattenNumbers(const YAML::Node& n, std::vector<double>* out, int* rows) {
   return true;
 }
 
+// A resolution read from a file; casting a value outside int's range is
+// undefined behaviour (found by tests/fuzz), so 1 .. 65535 a side.
+Status SetResolution(const std::vector<double>& v, const std::string& where, PinholeCamera* cam) {
+  for (double x : v)
+    if (!(x >= 1 && x <= 65535))
+      return Status::Error(where + ": " + std::to_string(x) + " pixels is outside 1 .. 65535");
+  cam->width = static_cast<int>(v[0]);
+  cam->height = static_cast<int>(v[1]);
+  return Status::Ok();
+}
+
 Status ReadNumbers(const YAML::Node& node, const std::string& where, std::vector<double>* out) {
   out->clear();
   int rows = 0;
@@ -249,8 +260,7 @@ Status ParseKalibrCam(const YAML::Node& n, const std::string& path, const std::s
   if (!n["resolution"]) return Status::Error(K("resolution") + ": missing");
   EVTRACK_RETURN_IF_ERROR(ReadNumbers(n["resolution"], K("resolution"), &v));
   if (v.size() != 2) return Status::Error(K("resolution") + ": expected [width, height]");
-  cam->width = static_cast<int>(v[0]);
-  cam->height = static_cast<int>(v[1]);
+  EVTRACK_RETURN_IF_ERROR(SetResolution(v, K("resolution"), cam));
   std::string model = "radtan";
   if (n["distortion_model"]) EVTRACK_RETURN_IF_ERROR(Scalar(n, "distortion_model", where, &model));
   std::vector<double> d;
@@ -314,8 +324,7 @@ Status ReadDsecCamToCam(const std::string& path, StereoRig* rig) {
     if (!n["resolution"]) return Status::Error(where + ".resolution is missing");
     EVTRACK_RETURN_IF_ERROR(ReadNumbers(n["resolution"], where + ".resolution", &v));
     if (v.size() != 2) return Status::Error(where + ".resolution: expected [width, height]");
-    c->width = static_cast<int>(v[0]);
-    c->height = static_cast<int>(v[1]);
+    EVTRACK_RETURN_IF_ERROR(SetResolution(v, where + ".resolution", c));
     if (distorted) {
       std::string model = "plumb_bob";
       if (n["distortion_model"]) EVTRACK_RETURN_IF_ERROR(Scalar(n, "distortion_model", where, &model));

@@ -21,9 +21,11 @@
 #include <vector>
 
 #include "core/io/aedat4.h"
+#include "core/io/calib_readers.h"
 #include "core/io/event_h5_datasets.h"
 #include "core/io/h5_depth.h"
 #include "core/io/h5_events.h"
+#include "core/trajectory.h"
 
 namespace evtrack {
 namespace {
@@ -117,6 +119,30 @@ TEST(FuzzRegression, StereoRectificationRefusesWhatOpenCvAssertsOn) {
   EXPECT_THAT(s.message(), HasSubstr("non-finite"));
   rig.T_right_left = SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-0.1, 0, 0));
   EXPECT_TRUE(rig.ComputeRectification().ok());
+}
+
+TEST(FuzzRegression, CalibrationResolutionOutsideIntIsAnError) {
+  // A DSEC cam_to_cam.yaml whose resolution held 4.8e102: casting it to int
+  // was undefined behaviour (fuzz_calib_yaml, UBSan).
+  const std::string p = Regression("calib_yaml/crash-ub-resolution-out-of-int.yaml");
+  StereoRig rig;
+  const Status s = ReadCalibrationFile(p, "", &rig);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("resolution: "));
+  EXPECT_THAT(s.message(), HasSubstr("pixels is outside 1 .. 65535"));
+}
+
+TEST(FuzzRegression, DurationOfStampsFarApartDoesNotOverflow) {
+  // A TUM file with stamps -3.4e9 s and 8.8e9 s (both inside the readers'
+  // range): their int64 difference overflowed (fuzz_tum, UBSan).
+  Trajectory t;
+  t.Append(-3432720368547758080LL, SE3());
+  t.Append(8800000000000000000LL, SE3());
+  EXPECT_NEAR(t.DurationSec(), 12232720368.547758, 1e-3);
+  Trajectory u;
+  u.Append(1700000000123456789LL, SE3());
+  u.Append(1700000001123456790LL, SE3());
+  EXPECT_DOUBLE_EQ(u.DurationSec(), 1.000000001);  // exact where it fits
 }
 
 }  // namespace
