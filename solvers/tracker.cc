@@ -14,6 +14,7 @@
 #include "costs/robust_loss.h"
 #include "solvers/lean_solver.h"
 #include "solvers/point_selection.h"
+#include "solvers/track_judgement.h"
 #include "solvers/vo/motion_model.h"
 
 namespace evtrack {
@@ -168,9 +169,9 @@ TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
     rec.solve_ms = timer.ElapsedMs();
     return res;
   };
-  if (rec.points_sampled < options_.min_valid_points)
-    return lose("too few valid points (" + std::to_string(rec.points_sampled) + " < " +
-                std::to_string(options_.min_valid_points) + ")");
+  const TrackJudgement judge = TrackJudgement::FromTracker(options_);
+  std::string why;
+  if (!judge.EnoughSampled(rec.points_sampled, &why)) return lose(why);
 
   std::vector<double> x(param_->ambient_size());
   param_->FromPose(T_cur_ref_init, x.data());
@@ -230,30 +231,11 @@ TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
       return lose("solver failure: " + summary.message);
   }
   const SE3 T = param_->ToPose(x.data());
-  const bool finite =
-      T.translation().allFinite() && T.quaternion().coeffs().allFinite() && std::isfinite(cost_final);
-  if (!finite) return lose("non-finite solution");
-  const SE3 delta = T * T_cur_ref_init.inverse();
-  const double jump_m = delta.translation().norm();
-  const double jump_deg = RotationAngle(delta.rotation()) * 180.0 / M_PI;
-  if (jump_m > options_.max_jump_m || jump_deg > options_.max_jump_deg) {
-    char buf[160];
-    std::snprintf(buf, sizeof(buf), "implausible jump (%.3f m, %.2f deg > %.3f m, %.2f deg)", jump_m,
-                  jump_deg, options_.max_jump_m, options_.max_jump_deg);
-    return lose(buf);
-  }
+  if (!judge.PlausibleSolution(T_cur_ref_init, T, cost_final, &why)) return lose(why);
   if (!counted)
     CountValidInliers(image, cam, points_ref, T, options_.inlier_residual, &rec.points_valid,
                       &rec.points_inlier);
-  if (rec.points_valid < options_.min_valid_points)
-    return lose("too few valid points at the solution (" + std::to_string(rec.points_valid) + " < " +
-                std::to_string(options_.min_valid_points) + ")");
-  if (rec.points_inlier < options_.min_inlier_fraction * rec.points_sampled) {
-    char buf[160];
-    std::snprintf(buf, sizeof(buf), "too few inliers at the solution (%d of %d < %.3g)", rec.points_inlier,
-                  rec.points_sampled, options_.min_inlier_fraction);
-    return lose(buf);
-  }
+  if (!judge.Supported(rec.points_sampled, rec.points_valid, rec.points_inlier, &why)) return lose(why);
   res.ok = true;
   res.T_cur_ref = T;
   rec.solve_ms = timer.ElapsedMs();

@@ -22,8 +22,10 @@
 // min_valid_points candidates, or valid points at the solution; fewer than
 // min_inlier_fraction of the sampled points are inliers at the solution
 // (nothing in the image matches the map); a Ceres failure or a non-finite
-// result; a jump from the initial guess larger than max_jump_m / max_jump_deg. Then TrackResult::ok = false,
-// lost_reason says why and T_cur_ref is the initial guess.
+// result; a jump from the initial guess larger than max_jump_m / max_jump_deg
+// (the rules are solvers/track_judgement.h's, shared with the windowed
+// estimators). Then TrackResult::ok = false, lost_reason says why and
+// T_cur_ref is the initial guess.
 #include <ceres/loss_function.h>
 
 #include <Eigen/Core>
