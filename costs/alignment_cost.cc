@@ -580,8 +580,9 @@ void LinearizeAlignment(const TrackingImage& image, const PinholeCamera& cam,
   const bool normal = options.normal;
   const int bs = normal ? options.canonical_batch_size : 0;
   static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "packed Vector3d");
-  TransformProject(points_ref->data(), n, R.data(), t.data(), cam.fx, cam.fy, cam.cx, cam.cy, sc.px.data(),
-                   sc.py.data(), sc.pz.data(), sc.u.data(), sc.v.data(), sc.ok.data());
+  // points_ref may be null when n == 0 (an empty vector's data()).
+  TransformProject(n > 0 ? points_ref->data() : nullptr, n, R.data(), t.data(), cam.fx, cam.fy, cam.cx,
+                   cam.cy, sc.px.data(), sc.py.data(), sc.pz.data(), sc.u.data(), sc.v.data(), sc.ok.data());
   int valid = 0;
   for (int i = 0; i < n; ++i) {
     if (sc.ok[i] && !image.IsValid(sc.u[i], sc.v[i])) sc.ok[i] = 0;

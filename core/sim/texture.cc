@@ -217,8 +217,16 @@ MipTexture MakePosterTexture(uint64_t seed, int w, int h, double tpm) {
   const int n_blobs = static_cast<int>((w / tpm) * (h / tpm) * 8);
   for (int i = 0; i < n_blobs; ++i) {
     const double r = std::exp(rng.U(std::log(0.02), std::log(0.25))) * tpm;
-    c.Ellipse(rng.U() * w, rng.U() * h, r, r * rng.U(0.4, 1.0), rng.U(0, M_PI),
-              static_cast<float>(rng.U() < 0.5 ? rng.U(0.05, 0.3) : rng.U(0.7, 0.95)));
+    // One draw per statement: the evaluation order of a call's arguments is
+    // unspecified (clang went left to right, gcc right to left, so the two
+    // builds drew different posters). This is gcc's order, which made the
+    // cached sequences and the published figures.
+    const float v = static_cast<float>(rng.U() < 0.5 ? rng.U(0.05, 0.3) : rng.U(0.7, 0.95));
+    const double angle = rng.U(0, M_PI);
+    const double ry = r * rng.U(0.4, 1.0);
+    const double cy = rng.U() * h;
+    const double cx = rng.U() * w;
+    c.Ellipse(cx, cy, r, ry, angle, v);
   }
   c.Blur121();
   return MipTexture(w, h, std::move(c.px));

@@ -54,8 +54,8 @@ double RotationError(const SE3& a, const SE3& b) {
 SE3 Perturb(const SE3& T, uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  const Eigen::Vector3d dt = Eigen::Vector3d(uni(rng), uni(rng), uni(rng)).normalized() * 0.01;
-  const Eigen::Vector3d axis = Eigen::Vector3d(uni(rng), uni(rng), uni(rng)).normalized();
+  const Eigen::Vector3d dt = testing::RandomVector3(uni, &rng).normalized() * 0.01;
+  const Eigen::Vector3d axis = testing::RandomVector3(uni, &rng).normalized();
   return SE3(ExpSO3(axis * 0.5 * kDeg) * T.rotation(), T.translation() + dt);
 }
 

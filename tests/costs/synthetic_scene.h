@@ -86,6 +86,19 @@ inline std::unique_ptr<TrackingImage> MakeBlobImage(const PinholeCamera& cam, in
   return std::make_unique<TrackingImage>(cam.width, cam.height, std::move(v), std::move(valid), 0);
 }
 
+// (dist(rng) + offset) for each coordinate, drawn z first, then y, then x.
+// One draw per statement: a call's arguments are evaluated in an unspecified
+// order (gcc went right to left, clang left to right, so the two compilers
+// built different scenes from one seed). z-first is gcc's order, with which
+// the figures in the tests were measured.
+template <typename Dist, typename Engine>
+Eigen::Vector3d RandomVector3(Dist& dist, Engine* rng, double offset = 0.0) {
+  const double z = dist(*rng) + offset;
+  const double y = dist(*rng) + offset;
+  const double x = dist(*rng) + offset;
+  return Eigen::Vector3d(x, y, z);
+}
+
 enum class ImageKind { kTsLike, kEmLike };
 
 // Negative image rendered from pixel positions `px` of edge points.
@@ -154,13 +167,14 @@ inline EdgeScene MakeEdgeScene(int num_points, uint32_t seed) {
   s.cam = SimuCamera();
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
-  const Eigen::Vector3d axis = Eigen::Vector3d(uni(rng) - 0.5, uni(rng) - 0.5, uni(rng) - 0.5).normalized();
+  const Eigen::Vector3d axis = RandomVector3(uni, &rng, -0.5).normalized();
   s.T_cur_ref = SE3(ExpSO3(axis * (5.0 * M_PI / 180.0)), Eigen::Vector3d(0.05, -0.03, 0.02));
   const SE3 T_ref_cur = s.T_cur_ref.inverse();
   const double border = 8.0;
   while (static_cast<int>(s.points_ref.size()) < num_points) {
-    const Eigen::Vector2d a(border + uni(rng) * (s.cam.width - 1 - 2 * border),
-                            border + uni(rng) * (s.cam.height - 1 - 2 * border));
+    const double ay = border + uni(rng) * (s.cam.height - 1 - 2 * border);  // y first, as RandomVector3
+    const double ax = border + uni(rng) * (s.cam.width - 1 - 2 * border);
+    const Eigen::Vector2d a(ax, ay);
     const double ang = uni(rng) * M_PI, len = 60.0 + 100.0 * uni(rng);
     const Eigen::Vector2d dir(std::cos(ang), std::sin(ang));
     double end = 0;
@@ -181,9 +195,9 @@ inline EdgeScene MakeEdgeScene(int num_points, uint32_t seed) {
 // Random pose: rotation up to max_angle_rad, translation up to max_t per axis.
 inline SE3 RandomPose(std::mt19937* rng, double max_angle_rad, double max_t) {
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  const Eigen::Vector3d axis = Eigen::Vector3d(uni(*rng), uni(*rng), uni(*rng)).normalized();
+  const Eigen::Vector3d axis = RandomVector3(uni, rng).normalized();
   const double ang = max_angle_rad * std::abs(uni(*rng));
-  return SE3(ExpSO3(axis * ang), max_t * Eigen::Vector3d(uni(*rng), uni(*rng), uni(*rng)));
+  return SE3(ExpSO3(axis * ang), max_t * RandomVector3(uni, rng));
 }
 
 // Reference-frame points that project inside [margin, size - 1 - margin] at
