@@ -1,4 +1,6 @@
 // evtrack eval --gt GT --est EST: ATE / RPE of an estimate against ground truth.
+#include <gflags/gflags.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -33,6 +35,12 @@ DEFINE_string(end_time, "",
 DEFINE_string(export_rpg, "",
               "also write DIR/stamped_traj_estimate.txt, stamped_groundtruth.txt, eval_cfg.yaml (and "
               "start_end_time.yaml) for rpg_trajectory_evaluation");
+DEFINE_bool(fit_time_offset, false,
+            "also find the time offset of the estimate that minimises the aligned ATE (ground truth "
+            "interpolated at the shifted stamps): time_offset_s > 0 = the estimate lags (its pose stamped "
+            "t is the camera at t - offset), ate_rmse_m_at_offset beside ate_rmse_m");
+DEFINE_double(time_offset_range, 0.1, "--fit-time-offset searches offsets in [-this, +this] seconds");
+DEFINE_double(time_offset_resolution, 1e-4, "--fit-time-offset grid step [s]");
 DEFINE_string(frames, "",
               "frames.csv of the run (evtrack track): adds ate_all_rmse_m, the ATE over every recorded "
               "frame's reported pose (the held pose when lost), beside ate_rmse_m (tracked frames only)");
@@ -77,6 +85,12 @@ int RunEval(const std::vector<std::string>& args) {
   o.max_dt_s = FLAGS_max_dt;
   o.rpe_delta_s = FLAGS_rpe_delta;
   o.rpe_delta_m = FLAGS_rpe_delta_m;
+  o.fit_time_offset = FLAGS_fit_time_offset;
+  o.time_offset.range_s = FLAGS_time_offset_range;
+  o.time_offset.resolution_s = FLAGS_time_offset_resolution;
+  if (!FLAGS_fit_time_offset && (!gflags::GetCommandLineFlagInfoOrDie("time_offset_range").is_default ||
+                                 !gflags::GetCommandLineFlagInfoOrDie("time_offset_resolution").is_default))
+    return Fail("eval", "--time-offset-range / --time-offset-resolution need --fit-time-offset");
   std::string why;
   if (!o.Check(&why)) return Fail("eval", why);
   RpgRelativeErrorOptions rpg;
@@ -117,7 +131,9 @@ int RunEval(const std::vector<std::string>& args) {
     std::vector<FrameRecord> frames;
     s = ReadFramesCsv(FLAGS_frames, &frames);
     if (!s.ok()) return Fail("eval", s.message());
-    s = EvaluateTrajectory(gt, ReportedTrajectory(frames), o, &e_all);
+    TrajectoryEvalOptions o_all = o;
+    o_all.fit_time_offset = false;  // fitted on the tracked frames only
+    s = EvaluateTrajectory(gt, ReportedTrajectory(frames), o_all, &e_all);
     if (!s.ok()) return Fail("eval", FLAGS_frames + " vs " + FLAGS_gt + ": " + s.message());
     has_all = true;
   }
@@ -139,6 +155,11 @@ int RunEval(const std::vector<std::string>& args) {
     j["ate_max_m"] = e.ate_max_m;
     j["rot_rmse_deg"] = e.rot_rmse_deg;
     j["scale"] = e.alignment.scale;
+    if (e.has_time_offset) {
+      TimeOffsetFitToJson(e.time_offset, &j);
+      j["time_offset_range_s"] = o.time_offset.range_s;
+      j["time_offset_resolution_s"] = o.time_offset.resolution_s;
+    }
     if (has_all) {
       j["frames"] = FLAGS_frames;
       j["ate_all_rmse_m"] = e_all.ate_rmse_m;
@@ -182,6 +203,17 @@ int RunEval(const std::vector<std::string>& args) {
   std::printf("  ATE [m]:       rmse %.4f  mean %.4f  median %.4f  max %.4f\n", e.ate_rmse_m, e.ate_mean_m,
               e.ate_median_m, e.ate_max_m);
   std::printf("  rotation:      rmse %.3f deg\n", e.rot_rmse_deg);
+  if (e.has_time_offset)
+    std::printf(
+        "  time offset:   %+.4f s (%s)  ATE rmse %.4f m at the offset, %.4f m at 0 (%zu poses with ground "
+        "truth at every offset in +-%.4g s, step %.4g s)%s\n",
+        e.time_offset.time_offset_s,
+        e.time_offset.time_offset_s > 0   ? "the estimate lags"
+        : e.time_offset.time_offset_s < 0 ? "the estimate leads"
+                                          : "none",
+        e.time_offset.ate_rmse_m_at_offset, e.time_offset.ate_rmse_m_at_zero, e.time_offset.poses,
+        o.time_offset.range_s, o.time_offset.resolution_s,
+        e.time_offset.at_bound ? "  WARNING: at the end of the search range" : "");
   if (has_all)
     std::printf("  ATE all frames [m]: rmse %.4f over %zu recorded frames (%s, the held pose when lost)\n",
                 e_all.ate_rmse_m, e_all.matched_poses, FLAGS_frames.c_str());
@@ -215,7 +247,8 @@ EVTRACK_REGISTER_COMMAND(
      "ATE / RPE of an estimated trajectory against ground truth",
      "evtrack eval --gt GT.txt --est EST.txt [--align se3|sim3|posyaw|none] "
      "[--max-dt 0.02]\n    [--assoc unique|nearest] [--rpe-delta S | --rpe-delta-m D] "
-     "[--rpe-distances auto|D1,D2,...]\n    [--start-time S] [--end-time S] [--export-rpg DIR]\n    [--frames frames.csv] [--json]\n\n"
+     "[--rpe-distances auto|D1,D2,...]\n    [--start-time S] [--end-time S] [--export-rpg DIR]\n    "
+     "[--frames frames.csv] [--json]\n\n"
      "Associates stamps (rpg_trajectory_evaluation's or evo's rule), aligns all matched\n"
      "poses (Umeyama), prints ATE (translation RMSE/mean/median/max, rotation RMSE) and\n"
      "RPE. Refuses fewer than 3 matched poses and unsorted stamps.\n"
@@ -223,9 +256,13 @@ EVTRACK_REGISTER_COMMAND(
      "that tool does (unique association, sim3 scale applied, no per-segment alignment);\n"
      "--start-time/--end-time: absolute stamps [s], inclusive, on the ground truth (rpg's\n"
      "start_end_time.yaml). --export-rpg DIR writes the folder rpg's scripts read.\n"
-     "With --frames, also the ATE over every recorded frame of the run (ate_all_rmse_m).",
+     "With --frames, also the ATE over every recorded frame of the run (ate_all_rmse_m).\n"
+     "--fit-time-offset: the shift d of the estimate's stamps minimising the aligned ATE, on a grid\n"
+     "(default +-0.1 s at 0.1 ms), ground truth interpolated at t - d; time_offset_s > 0 means the\n"
+     "estimate lags (its pose stamped t is the camera at t - d); ate_rmse_m_at_offset is the ATE there\n"
+     "(over the poses that have ground truth at every offset of the range).",
      {"gt", "est", "align", "max_dt", "assoc", "rpe_delta", "rpe_delta_m", "rpe_distances", "start_time",
-      "end_time", "export_rpg", "frames"},
+      "end_time", "export_rpg", "frames", "fit_time_offset", "time_offset_range", "time_offset_resolution"},
      &RunEval});
 
 }  // namespace app

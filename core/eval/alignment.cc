@@ -103,4 +103,14 @@ Status AlignPositions(AlignmentMethod method, const std::vector<Eigen::Vector3d>
   return Status::Error("alignment: unknown method");
 }
 
+Status AlignedTranslationRmse(AlignmentMethod method, const std::vector<Eigen::Vector3d>& p_gt,
+                              const std::vector<Eigen::Vector3d>& p_est, Similarity3* alignment,
+                              double* rmse_m) {
+  EVTRACK_RETURN_IF_ERROR(AlignPositions(method, p_gt, p_est, alignment));
+  double sum2 = 0;
+  for (size_t i = 0; i < p_gt.size(); ++i) sum2 += (p_gt[i] - alignment->Apply(p_est[i])).squaredNorm();
+  *rmse_m = p_gt.empty() ? 0.0 : std::sqrt(sum2 / static_cast<double>(p_gt.size()));
+  return Status::Ok();
+}
+
 }  // namespace evtrack

@@ -49,4 +49,10 @@ Status UmeyamaAlignment(const std::vector<Eigen::Vector3d>& model, const std::ve
 Status AlignPositions(AlignmentMethod method, const std::vector<Eigen::Vector3d>& p_gt,
                       const std::vector<Eigen::Vector3d>& p_est, Similarity3* out);
 
+// AlignPositions, then the RMSE of |p_gt_i - (s R p_est_i + t)| [m]: the ATE
+// of EvaluateTrajectory and the objective of FitTimeOffset.
+Status AlignedTranslationRmse(AlignmentMethod method, const std::vector<Eigen::Vector3d>& p_gt,
+                              const std::vector<Eigen::Vector3d>& p_est, Similarity3* alignment,
+                              double* rmse_m);
+
 }  // namespace evtrack

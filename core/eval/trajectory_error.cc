@@ -25,6 +25,7 @@ bool TrajectoryEvalOptions::Check(std::string* why) const {
     *why = "min_matched must be at least 3";
     return false;
   }
+  if (fit_time_offset && !time_offset.Check(why)) return false;
   return true;
 }
 
@@ -77,10 +78,10 @@ Status EvaluateTrajectory(const Trajectory& gt, const Trajectory& est, const Tra
     p_gt.push_back(gt[m.gt_index].T_world_cam.translation());
     p_est.push_back(est[m.est_index].T_world_cam.translation());
   }
-  EVTRACK_RETURN_IF_ERROR(AlignPositions(o.align, p_gt, p_est, &r.alignment));
+  EVTRACK_RETURN_IF_ERROR(AlignedTranslationRmse(o.align, p_gt, p_est, &r.alignment, &r.ate_rmse_m));
 
   // ATE.
-  double sum2 = 0, sum = 0, rot2 = 0;
+  double sum = 0, rot2 = 0;
   r.ate_per_pose_m.reserve(r.matched_poses);
   for (const PoseMatch& m : r.matches) {
     const SE3 T_est = r.alignment.Apply(est[m.est_index].T_world_cam);
@@ -88,12 +89,10 @@ Status EvaluateTrajectory(const Trajectory& gt, const Trajectory& est, const Tra
     const double e = (T_gt.translation() - T_est.translation()).norm();
     r.ate_per_pose_m.push_back(e);
     sum += e;
-    sum2 += e * e;
     const double ang = RotationAngle(T_est.rotation() * T_gt.rotation().transpose()) * 180.0 / M_PI;
     rot2 += ang * ang;
   }
   const double n = static_cast<double>(r.matched_poses);
-  r.ate_rmse_m = std::sqrt(sum2 / n);
   r.ate_mean_m = sum / n;
   r.rot_rmse_deg = std::sqrt(rot2 / n);
   std::vector<double> sorted = r.ate_per_pose_m;
@@ -134,6 +133,11 @@ Status EvaluateTrajectory(const Trajectory& gt, const Trajectory& est, const Tra
   if (r.rpe_pairs > 0) {
     r.rpe_trans_rmse_m = std::sqrt(rt2 / static_cast<double>(r.rpe_pairs));
     r.rpe_rot_rmse_deg = std::sqrt(rr2 / static_cast<double>(r.rpe_pairs));
+  }
+  if (o.fit_time_offset) {
+    EVTRACK_RETURN_IF_ERROR(
+        FitTimeOffset(gt, est, o.align, o.max_dt_s, o.min_matched, o.time_offset, &r.time_offset));
+    r.has_time_offset = true;
   }
   *out = std::move(r);
   return Status::Ok();

@@ -14,11 +14,15 @@
 //     by less than 20% of delta (rpg's compute_comparison_indices_length);
 //     error E = (T_gt_i^-1 T_gt_j)^-1 (T_est_i^-1 T_est_j) with the estimate's
 //     relative translation multiplied by the sim3 scale; reported as RMSE of
-//     |t(E)| [m] and of angle(R(E)) [deg].
+//     |t(E)| [m] and of angle(R(E)) [deg];
+//  5. optionally (fit_time_offset) the time offset of the estimate that
+//     minimises the aligned ATE (core/eval/time_offset.h): positive = the
+//     estimate lags, its pose stamped t is the camera at t - offset.
 #include <vector>
 
 #include "core/eval/alignment.h"
 #include "core/eval/association.h"
+#include "core/eval/time_offset.h"
 #include "core/status.h"
 #include "core/trajectory.h"
 
@@ -31,6 +35,8 @@ struct TrajectoryEvalOptions {
   double rpe_delta_s = 1.0;   // used when rpe_delta_m <= 0
   double rpe_delta_m = -1.0;  // > 0: distance delta (metres of GT path) instead of time
   size_t min_matched = 3;
+  bool fit_time_offset = false;
+  TimeOffsetOptions time_offset;  // used when fit_time_offset
   bool Check(std::string* why) const;
 };
 
@@ -42,13 +48,16 @@ struct TrajectoryErrors {
   double rot_rmse_deg = 0;
   size_t rpe_pairs = 0;  // 0: no pair at the requested delta (rpe_* then 0 and meaningless)
   double rpe_trans_rmse_m = 0, rpe_rot_rmse_deg = 0;
+  bool has_time_offset = false;  // fit_time_offset was asked for (and succeeded)
+  TimeOffsetFit time_offset;
   // Per matched pose, in est order: est / gt index, translation error [m].
   std::vector<PoseMatch> matches;
   std::vector<double> ate_per_pose_m;
 };
 
 // Errors (with the reason): invalid options, unsorted stamps, fewer than
-// min_matched matched poses, degenerate alignment.
+// min_matched matched poses, degenerate alignment, and (fit_time_offset)
+// fewer than min_matched poses usable at every offset of the search range.
 Status EvaluateTrajectory(const Trajectory& gt, const Trajectory& est, const TrajectoryEvalOptions& options,
                           TrajectoryErrors* out);
 

@@ -110,6 +110,8 @@ nlohmann::json StudyRun::ToJson() const {
     j["rpe_pairs"] = errors.rpe_pairs;
     j["rpe_trans_rmse_m"] = errors.rpe_trans_rmse_m;
     j["rpe_rot_rmse_deg"] = errors.rpe_rot_rmse_deg;
+    if (errors.has_time_offset) TimeOffsetFitToJson(errors.time_offset, &j);
+    if (!time_offset_error.empty()) j["time_offset_error"] = time_offset_error;
   }
   j["ate_all_evaluated"] = ate_all_evaluated;
   j["ate_all_rmse_m"] = ate_all_rmse_m;
@@ -150,6 +152,10 @@ Status StudyRun::FromJson(const nlohmann::json& j, StudyRun* out) {
       r.errors.rpe_pairs = j.at("rpe_pairs").get<size_t>();
       r.errors.rpe_trans_rmse_m = j.at("rpe_trans_rmse_m").get<double>();
       r.errors.rpe_rot_rmse_deg = j.at("rpe_rot_rmse_deg").get<double>();
+      // Absent when the sweep did not fit the lag (eval.fit_time_offset: false).
+      r.errors.has_time_offset = j.contains("time_offset_s");
+      if (r.errors.has_time_offset) r.errors.time_offset = TimeOffsetFitFromJson(j);
+      if (j.contains("time_offset_error")) r.time_offset_error = j.at("time_offset_error").get<std::string>();
     }
     r.ate_all_evaluated = j.at("ate_all_evaluated").get<bool>();
     r.ate_all_rmse_m = j.at("ate_all_rmse_m").get<double>();
@@ -169,6 +175,10 @@ Status JudgeRun(const std::string& run_dir, const Trajectory& gt, const Trajecto
                 double failed_lost_fraction, StudyRun* r) {
   std::vector<FrameRecord> frames;
   EVTRACK_RETURN_IF_ERROR(ReadFrameStats(run_dir + "/frames.csv", &r->stats, &frames));
+  // The lag is fitted below, on the tracked frames, and its failure (e.g. a
+  // trajectory shorter than the search range) does not void the ATE.
+  TrajectoryEvalOptions at_stamps = eval;
+  at_stamps.fit_time_offset = false;
   {
     const std::string run_json = run_dir + "/run.json";
     std::string text;
@@ -188,7 +198,7 @@ Status JudgeRun(const std::string& run_dir, const Trajectory& gt, const Trajecto
   }
   {
     TrajectoryErrors all;
-    r->ate_all_evaluated = EvaluateTrajectory(gt, ReportedTrajectory(frames), eval, &all).ok();
+    r->ate_all_evaluated = EvaluateTrajectory(gt, ReportedTrajectory(frames), at_stamps, &all).ok();
     r->ate_all_rmse_m = r->ate_all_evaluated ? all.ate_rmse_m : 0.0;
   }
   Trajectory est;
@@ -198,7 +208,14 @@ Status JudgeRun(const std::string& run_dir, const Trajectory& gt, const Trajecto
   r->failed = false;
   r->failure.clear();
   TrajectoryErrors e;
-  s = EvaluateTrajectory(gt, est, eval, &e);
+  s = EvaluateTrajectory(gt, est, at_stamps, &e);
+  r->time_offset_error.clear();
+  if (s.ok() && eval.fit_time_offset) {
+    const Status fit =
+        FitTimeOffset(gt, est, eval.align, eval.max_dt_s, eval.min_matched, eval.time_offset, &e.time_offset);
+    e.has_time_offset = fit.ok();
+    if (!fit.ok()) r->time_offset_error = fit.message();
+  }
   if (!s.ok()) {
     r->evaluated = false;
     r->failed = true;

@@ -76,6 +76,8 @@ struct StudyRun {
   std::string failure;      // why
   bool evaluated = false;   // ATE figures valid
   TrajectoryErrors errors;  // tracked frames (trajectory.txt); matches / per-pose vectors are not stored
+                            // errors.time_offset: the fitted lag (eval.fit_time_offset), tracked frames
+  std::string time_offset_error;  // why the lag could not be fitted (empty: fitted or not asked for)
   // ATE over every recorded frame's reported pose (frames.csv; the held pose
   // when lost), same alignment: a trial that drifts after a loss shows here.
   bool ate_all_evaluated = false;

@@ -126,6 +126,13 @@ SweepConfig Parse(YamlReader r, const std::vector<std::string>& roots) {
     e.Get("max_dt_s", &c.eval.max_dt_s);
     e.Get("rpe_delta_s", &c.eval.rpe_delta_s);
     e.Get("rpe_delta_m", &c.eval.rpe_delta_m);
+    e.Get("fit_time_offset", &c.eval.fit_time_offset);
+    e.Get("time_offset_range_s", &c.eval.time_offset.range_s);
+    e.Get("time_offset_resolution_s", &c.eval.time_offset.resolution_s);
+    std::string why;
+    if (c.eval.fit_time_offset && !c.eval.time_offset.Check(&why))
+      e.Fail(why.rfind("time-offset-resolution", 0) == 0 ? "time_offset_resolution_s" : "time_offset_range_s",
+             why);
     e.Finish();
   }
   r.Finish();
@@ -326,6 +333,8 @@ std::vector<SweepJob> ExpandJobs(const SweepConfig& c) {
           id << '\n'
              << AlignmentMethodName(c.eval.align) << AssociationRuleName(c.eval.assoc) << c.eval.max_dt_s
              << ' ' << c.eval.rpe_delta_s << ' ' << c.eval.rpe_delta_m << ' ' << c.failed_lost_fraction;
+          if (c.eval.fit_time_offset)
+            id << " lag " << c.eval.time_offset.range_s << ' ' << c.eval.time_offset.resolution_s;
           char buf[32];
           std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(Fnv1a(id.str())));
           j.key = buf;

@@ -22,7 +22,9 @@
 //   lambda_variants: [TSEM4000]
 //   snapshot_at_s: [2.0]        # passed as --snapshot-at to trial 0 of every variant
 //   failed_lost_fraction: 0.1   # a trial losing more than this fraction of frames is failed
-//   eval: {align: se3, assoc: unique, max_dt_s: 0.02, rpe_delta_s: 1.0}
+//   eval: {align: se3, assoc: unique, max_dt_s: 0.02, rpe_delta_s: 1.0,
+//          fit_time_offset: true, time_offset_range_s: 0.1, time_offset_resolution_s: 1.0e-4}
+//                               # the fitted lag of every run (core/eval/time_offset.h): table_ate.md
 //
 // Overrides are dotted key paths into the variant's tracker YAML with any
 // YAML value; the run's effective config (base + overrides + lambda) is
@@ -68,7 +70,13 @@ struct SweepConfig {
   std::vector<std::string> lambda_variants;  // empty: every variant
   std::vector<double> snapshot_at_s;
   double failed_lost_fraction = 0.1;
-  TrajectoryEvalOptions eval;
+  TrajectoryEvalOptions eval = DefaultSweepEval();
+  // The sweep's evaluation defaults: the library's, with the lag fitted.
+  static TrajectoryEvalOptions DefaultSweepEval() {
+    TrajectoryEvalOptions o;
+    o.fit_time_offset = true;
+    return o;
+  }
   // Optional (set by `evtrack sweep` for its own tracker, not read from the
   // YAML): the canonical text of a variant's effective tracker config (every
   // default filled in, keys in a fixed order; throws Error naming the key of

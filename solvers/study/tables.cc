@@ -19,6 +19,21 @@ std::string Fmt(const char* f, double v) {
 
 double Round1(double v) { return std::round(v * 10.0) / 10.0; }
 
+double MeanOf(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+// Sample standard deviation (n - 1); 0 for fewer than 2 values.
+double StdOf(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  const double m = MeanOf(v);
+  double s2 = 0;
+  for (double x : v) s2 += (x - m) * (x - m);
+  return std::sqrt(s2 / static_cast<double>(v.size() - 1));
+}
+
 std::string CsvCell(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string out = "\"";
@@ -59,16 +74,12 @@ std::string MdRule(size_t n) {
 
 std::optional<double> AteCell::Mean() const {
   if (ate_cm.empty()) return std::nullopt;
-  double s = 0;
-  for (double v : ate_cm) s += v;
-  return s / static_cast<double>(ate_cm.size());
+  return MeanOf(ate_cm);
 }
 
 std::optional<double> AteCell::MeanAll() const {
   if (ate_all_cm.empty()) return std::nullopt;
-  double s = 0;
-  for (double v : ate_all_cm) s += v;
-  return s / static_cast<double>(ate_all_cm.size());
+  return MeanOf(ate_all_cm);
 }
 
 // How the runs got their map and recovered from a loss, in words.
@@ -90,13 +101,7 @@ static std::string DescribeRunKind(const std::vector<StudyRun>& results) {
   return s.empty() ? "no finished runs" : s;
 }
 
-double AteCell::Std() const {
-  if (ate_cm.size() < 2) return 0;
-  const double m = *Mean();
-  double s2 = 0;
-  for (double v : ate_cm) s2 += (v - m) * (v - m);
-  return std::sqrt(s2 / static_cast<double>(ate_cm.size() - 1));
-}
+double AteCell::Std() const { return StdOf(ate_cm); }
 
 double AteCell::Median() const {
   if (ate_cm.empty()) return 0;
@@ -152,6 +157,11 @@ SweepTables BuildTables(const SweepConfig& config, const std::vector<StudyRun>& 
       ++c.failed;
     } else {
       c.ate_cm.push_back(100.0 * r.errors.ate_rmse_m);
+      if (r.errors.has_time_offset) {
+        c.lag_ms.push_back(1000.0 * r.errors.time_offset.time_offset_s);
+        c.ate_at_offset_cm.push_back(100.0 * r.errors.time_offset.ate_rmse_m_at_offset);
+        if (r.errors.time_offset.at_bound) ++c.lag_at_bound;
+      }
       rpe_sum[i][j] += 100.0 * r.errors.rpe_trans_rmse_m;
       rot_sum[i][j] += r.errors.rot_rmse_deg;
     }
@@ -215,6 +225,47 @@ SweepTables BuildTables(const SweepConfig& config, const std::vector<StudyRun>& 
       }
       md << MdRow(row);
     }
+    if (config.eval.fit_time_offset) {
+      md << "\n## Lag [ms] (fitted time offset of the tracked frames)\n\n"
+         << "The shift of the estimate's stamps that minimises its aligned ATE (ground truth interpolated; "
+            "`evtrack eval --fit-time-offset`, search +-"
+         << FormatNumberLabel(1000 * config.eval.time_offset.range_s) << " ms at "
+         << FormatNumberLabel(1000 * config.eval.time_offset.resolution_s)
+         << " ms). Positive: the poses lag the camera. Mean +- sample std over the non-failed trials; "
+            "\"(k at bound)\": fits at an end of the range.\n\n"
+         << MdRow(head) << MdRule(head.size());
+      for (size_t i = 0; i < t.rows.size(); ++i) {
+        std::vector<std::string> row = {t.rows[i]};
+        for (const AteCell& c : t.cells[i]) {
+          std::string cell = "-";
+          if (!c.lag_ms.empty()) {
+            cell = Fmt("%.1f", MeanOf(c.lag_ms));
+            if (c.lag_ms.size() > 1) cell += " +- " + Fmt("%.1f", StdOf(c.lag_ms));
+            if (c.lag_at_bound) cell += " (" + std::to_string(c.lag_at_bound) + " at bound)";
+          }
+          row.push_back(cell);
+        }
+        md << MdRow(row);
+      }
+      md << "\n## ATE at the fitted lag [cm]\n\n"
+         << "Over the poses with ground truth at every offset of the range; the two lowest per row in "
+            "bold.\n\n"
+         << MdRow(head) << MdRule(head.size());
+      for (size_t i = 0; i < t.rows.size(); ++i) {
+        std::vector<std::optional<double>> means;
+        for (const AteCell& c : t.cells[i])
+          means.push_back(c.ate_at_offset_cm.empty() ? std::nullopt
+                                                     : std::optional<double>(MeanOf(c.ate_at_offset_cm)));
+        const std::vector<bool> bold = TwoLowestMask(means);
+        std::vector<std::string> row = {t.rows[i]};
+        for (size_t j = 0; j < means.size(); ++j) {
+          std::string cell = means[j] ? Fmt("%.2f", *means[j]) : "-";
+          if (bold[j]) cell = "**" + cell + "**";
+          row.push_back(cell);
+        }
+        md << MdRow(row);
+      }
+    }
     md << "\n## Lost frames (mean per trial)\n\n" << MdRow(head) << MdRule(head.size());
     for (size_t i = 0; i < t.rows.size(); ++i) {
       std::vector<std::string> row = {t.rows[i]};
@@ -227,7 +278,8 @@ SweepTables BuildTables(const SweepConfig& config, const std::vector<StudyRun>& 
   {
     std::ostringstream csv;
     csv << "sequence,column,trials,finished,failed_trials,ate_mean_cm,ate_std_cm,ate_median_cm,lost_frames_"
-           "mean,rpe_trans_mean_cm,rot_rmse_mean_deg,ate_all_mean_cm\n";
+           "mean,rpe_trans_mean_cm,rot_rmse_mean_deg,ate_all_mean_cm,lag_mean_ms,lag_std_ms,lag_trials,"
+           "lag_at_bound,ate_at_lag_mean_cm\n";
     for (size_t i = 0; i < t.rows.size(); ++i)
       for (size_t j = 0; j < t.columns.size(); ++j) {
         const AteCell& c = t.cells[i][j];
@@ -236,7 +288,11 @@ SweepTables BuildTables(const SweepConfig& config, const std::vector<StudyRun>& 
             << ',' << c.failed << ',' << (m ? Fmt("%.4f", *m) : "") << ',' << (m ? Fmt("%.4f", c.Std()) : "")
             << ',' << (m ? Fmt("%.4f", c.Median()) : "") << ',' << Fmt("%.2f", c.lost_frames_mean) << ','
             << (m ? Fmt("%.4f", c.rpe_trans_cm_mean) : "") << ',' << (m ? Fmt("%.4f", c.rot_deg_mean) : "")
-            << ',' << (c.MeanAll() ? Fmt("%.4f", *c.MeanAll()) : "") << '\n';
+            << ',' << (c.MeanAll() ? Fmt("%.4f", *c.MeanAll()) : "") << ','
+            << (c.lag_ms.empty() ? "" : Fmt("%.4f", MeanOf(c.lag_ms))) << ','
+            << (c.lag_ms.empty() ? "" : Fmt("%.4f", StdOf(c.lag_ms))) << ',' << c.lag_ms.size() << ','
+            << c.lag_at_bound << ','
+            << (c.ate_at_offset_cm.empty() ? "" : Fmt("%.4f", MeanOf(c.ate_at_offset_cm))) << '\n';
       }
     t.ate_csv = csv.str();
   }

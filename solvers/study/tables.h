@@ -8,6 +8,9 @@
 //                  trajectory) are shown as "(k failed)" and not averaged.
 //  * table_ate.csv the same cells with trials, finished, failed, mean, sample
 //                  std, median (cm), mean lost frames, RPE, rotation error.
+//                  With eval.fit_time_offset, table_ate.md also has the
+//                  fitted lag [ms] (mean +- std over the non-failed trials)
+//                  and the ATE at that lag, per sequence and column.
 //  * table_lambda.md  per variant on the lambda axis: sequences x lambda_th,
 //                  bold two lowest per row, and a "Count of best score" row
 //                  (bold cells per column; the largest count bold) (Table 2).
@@ -32,6 +35,10 @@ struct AteCell {
   int failed = 0;
   std::vector<double> ate_cm;      // non-failed trials, tracked frames (trajectory.txt)
   std::vector<double> ate_all_cm;  // every finished trial with an evaluable frames.csv: all recorded frames
+  // Non-failed trials whose lag was fitted (eval.fit_time_offset): the
+  // offset [ms] (positive = the estimate lags) and the ATE there [cm].
+  std::vector<double> lag_ms, ate_at_offset_cm;
+  int lag_at_bound = 0;  // of those, fits at an end of the search range
   double lost_frames_mean = 0;
   double rpe_trans_cm_mean = 0, rot_deg_mean = 0;
   std::optional<double> Mean() const;

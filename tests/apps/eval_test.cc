@@ -114,6 +114,56 @@ TEST(AppsEval, ScaleNeedsSim3AndMaxDtAndAssociationFlagsWork) {
   EXPECT_GT(nlohmann::json::parse(r.out)["rpe_pairs"].get<int>(), 200);
 }
 
+// A curve sampled every step_ns from 50 s, its pose stamped t being the curve
+// at t - lag_ns.
+Trajectory Curve(int64_t step_ns, int64_t first_ns, int64_t lag_ns) {
+  Trajectory t;
+  for (int64_t dt = first_ns; dt <= 4 * kNsPerSec; dt += step_ns) {
+    const double s = NsToSec(dt - lag_ns);
+    t.Append(50 * kNsPerSec + dt, SE3(ExpSO3(Eigen::Vector3d(0.1 * s, 0.0, 0.3 * s)),
+                                      Eigen::Vector3d(std::sin(1.5 * s), 0.3 * std::cos(2 * s), 0.1 * s)));
+  }
+  return t;
+}
+
+TEST(AppsEval, FitTimeOffsetRecoversAKnownLagInJsonAndText) {
+  const std::string gt = Dir() + "/gt_lag.txt", est = Dir() + "/est_lag.txt";
+  ASSERT_TRUE(WriteTum(gt, Curve(5 * kNsPerMs, 0, 0)).ok());  // 200 Hz
+  // 100 Hz, stamps 2.5 ms off the ground-truth grid, 23.4 ms late.
+  ASSERT_TRUE(WriteTum(est, Curve(10 * kNsPerMs, 2500 * kNsPerUs, 23400 * kNsPerUs)).ok());
+  CmdResult r = RunCmd(kBin + " eval --gt " + gt + " --est " + est + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j.contains("time_offset_s"));
+  const double ate0 = j["ate_rmse_m"].get<double>();
+  EXPECT_GT(ate0, 0.005);
+  r = RunCmd(kBin + " eval --gt " + gt + " --est " + est + " --fit-time-offset --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["time_offset_s"].get<double>(), 0.0234, 1e-9);
+  EXPECT_LT(j["ate_rmse_m_at_offset"].get<double>(), 5e-5);
+  EXPECT_EQ(j["ate_rmse_m"].get<double>(), ate0);  // at the stamps, unchanged
+  EXPECT_FALSE(j["time_offset_at_bound"].get<bool>());
+  EXPECT_EQ(j["time_offset_range_s"].get<double>(), 0.1);
+  // The estimate leads: a negative offset; a coarser grid rounds to its step.
+  const std::string lead = Dir() + "/est_lead.txt";
+  ASSERT_TRUE(WriteTum(lead, Curve(10 * kNsPerMs, 2500 * kNsPerUs, -6700 * kNsPerUs)).ok());
+  r = RunCmd(kBin + " eval --gt " + gt + " --est " + lead +
+             " --fit-time-offset --time-offset-range 0.05 --time-offset-resolution 0.001 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["time_offset_s"].get<double>(), -0.007, 1e-9);
+  r = RunCmd(kBin + " eval --gt " + gt + " --est " + est + " --fit-time-offset");
+  ASSERT_EQ(r.code, 0);
+  EXPECT_THAT(r.out, ::testing::HasSubstr("time offset:   +0.0234 s (the estimate lags)"));
+  // Refusals name the flag.
+  r = RunCmd(kBin + " eval --gt " + gt + " --est " + est + " --fit-time-offset --time-offset-range -1", true);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, ::testing::HasSubstr("time-offset-range"));
+  r = RunCmd(kBin + " eval --gt " + gt + " --est " + est + " --time-offset-resolution 0.001", true);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, ::testing::HasSubstr("need --fit-time-offset"));
+}
+
 TEST(AppsEval, RefusesBadInputClearly) {
   const std::string gt = Dir() + "/gt3.txt", unsorted = Dir() + "/unsorted.txt", few = Dir() + "/few.txt";
   ASSERT_TRUE(WriteTum(gt, Line(1.0)).ok());

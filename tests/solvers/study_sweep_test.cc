@@ -311,6 +311,43 @@ TEST(StudySweep, ProcessFailuresAreReportedKeptAsideAndRetried) {
   EXPECT_EQ(s.errors, 2u);
 }
 
+TEST(StudySweep, LagTableShowsTheFittedTimeOffsetPerSequenceAndVariant) {
+  const Fixture f = MakeFixture("lag");
+  WriteText(f.dir + "/late.yaml", "noise: 0\nlag_s: 0.0213\n");
+  WriteText(f.dir + "/early.yaml", "noise: 0\nlag_s: -0.007\n");
+  const SweepConfig c =
+      TinyConfig(f, "  - {name: Late, config: late.yaml}\n  - {name: Early, config: early.yaml}\n");
+  EXPECT_TRUE(c.eval.fit_time_offset);  // the sweep's default
+  const SweepRunOptions o = Options(f);
+  SweepSummary s;
+  ASSERT_TRUE(RunSweep(c, o, &s).ok());
+  std::vector<StudyRun> results;
+  size_t missing = 1;
+  ASSERT_TRUE(CollectResults(c, o.out_dir, &results, &missing).ok());
+  ASSERT_EQ(results.size(), 4u);
+  ASSERT_TRUE(results[0].errors.has_time_offset);  // read back from result.json
+  EXPECT_NEAR(results[0].errors.time_offset.time_offset_s, 0.0213, 1e-9);
+  EXPECT_NEAR(results[2].errors.time_offset.time_offset_s, -0.007, 1e-9);
+  EXPECT_GT(results[0].errors.ate_rmse_m, 0.002);
+  EXPECT_LT(results[0].errors.time_offset.ate_rmse_m_at_offset, 1e-4);
+  const SweepTables t = BuildTables(c, results);
+  EXPECT_THAT(t.ate_md, HasSubstr("## Lag [ms]"));
+  EXPECT_THAT(t.ate_md, HasSubstr("| seqA | 21.3 +- 0.0 | -7.0 +- 0.0 |"));
+  EXPECT_THAT(t.ate_md, HasSubstr("## ATE at the fitted lag [cm]"));
+  EXPECT_THAT(t.ate_csv, HasSubstr(",21.3000,0.0000,2,0,"));
+  // Off: no lag fitted, no lag tables.
+  const SweepConfig off =
+      TinyConfig(f, "  - {name: Late, config: late.yaml}\n", "eval: {fit_time_offset: false}\n");
+  EXPECT_FALSE(off.eval.fit_time_offset);
+  EXPECT_THAT(BuildTables(off, {}).ate_md, ::testing::Not(HasSubstr("## Lag [ms]")));
+  try {
+    TinyConfig(f, "  - {name: Late, config: late.yaml}\n", "eval: {time_offset_range_s: -1}\n");
+    ADD_FAILURE() << "a negative time_offset_range_s was accepted";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("time_offset_range_s"));
+  }
+}
+
 TEST(StudySweep, LambdaTableCountsBestScores) {
   const Fixture f = MakeFixture("lambda");
   const std::string text = "name: lam\ntrials: 1\nsequences:\n  - {name: s1, input: " + f.gt_path +

@@ -37,7 +37,8 @@ inline Trajectory GroundTruth() {
 // +-(noise * seed) metres, alternating per pose (so no alignment removes
 // it), noise read from the effective config key `noise:` or, if absent, as
 // lambda_threshold / 1000; a config with `lost_every: K` marks every K-th
-// frame lost; `exit_code: C` makes it fail. Each call appends a line to
+// frame lost; `lag_s: L` delays the trajectory's stamps by L seconds (each
+// pose then describes the camera L earlier); `exit_code: C` makes it fail. Each call appends a line to
 // $FAKE_TRACK_CALLS. With --snapshot-at it writes a 1x1 PNG.
 inline std::string WriteFakeTracker(const std::string& dir) {
   const std::string path = dir + "/fake_track.sh";
@@ -65,8 +66,14 @@ if [ -z "$noise" ]; then noise=$(awk '/lambda_threshold:/ {print $2 / 1000.0}' "
 lost=$(awk '/^lost_every:/ {print $2}' "$cfg")
 [ -z "$lost" ] && lost=0
 mkdir -p "$out"
+lag=$(awk '/^lag_s:/ {print $2}' "$cfg")
+if [ -z "$lag" ]; then
 awk -v n="$noise" -v s="$seed" '!/^#/ && NF == 8 { k++; d = (k % 2 ? 1 : -1) * n * s;
   printf "%s %.9f %s %s %s %s %s %s\n", $1, $2 + d, $3, $4, $5, $6, $7, $8 }' "$seq" > "$out/trajectory.txt"
+else
+awk -v n="$noise" -v s="$seed" -v g="$lag" '!/^#/ && NF == 8 { k++; d = (k % 2 ? 1 : -1) * n * s;
+  printf "%.9f %.9f %s %s %s %s %s %s\n", $1 + g, $2 + d, $3, $4, $5, $6, $7, $8 }' "$seq" > "$out/trajectory.txt"
+fi
 echo "t,representation,lambda_mode,lambda,lambda_canonical,lambda_esvo,iterations,cost_initial,cost_final,points_map,points_sampled,points_valid,points_inlier,ts_build_ms,em_build_ms,degeneracy_ms,solve_ms,map_updated,map_ms,termination,lost,lost_reason,stamp,tx,ty,tz,qx,qy,qz,qw" > "$out/frames.csv"
 awk -v L="$lost" '!/^#/ && NF == 8 { k++; l = (L > 0 && k % L == 0) ? 1 : 0; rep = (k % 4 == 0) ? "em" : "ts";
   printf "%s,%s,esvo,%d,1,%d,3,10,5,100,90,80,70,%s,%s,0.5,2,0,0,CONVERGENCE,%d,,%s,%s,%s,%s,%s,%s,%s,%s\n", $1, rep,
