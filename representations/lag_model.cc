@@ -1,0 +1,61 @@
+#include "representations/lag_model.h"
+
+#include <glog/logging.h>
+
+#include <cmath>
+#include <vector>
+
+#include "representations/image_ops.h"
+
+namespace evtrack {
+
+namespace {
+
+// phi(a) / Phi(a), stable for very negative a (Phi = erfc(-a / sqrt2) / 2).
+double MillsRatio(double a) {
+  if (a < -30) return -a / (1.0 - 1.0 / (a * a) + 3.0 / (a * a * a * a));  // asymptotic series
+  const double phi = std::exp(-0.5 * a * a) / std::sqrt(2.0 * M_PI);
+  return phi / (0.5 * std::erfc(-a / std::sqrt(2.0)));
+}
+
+}  // namespace
+
+double InverseMillsRatioRoot(double r) {
+  CHECK_GT(r, 0.0);
+  // MillsRatio decreases from +inf (a -> -inf) to 0 (a -> +inf).
+  double lo = -1.0, hi = 1.0;
+  while (MillsRatio(lo) < r) lo *= 2;
+  while (MillsRatio(hi) > r) hi *= 2;
+  for (int i = 0; i < 200 && hi - lo > 1e-13 * (1 + std::abs(lo)); ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (MillsRatio(mid) > r ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+double TimeSurfaceLagS(double normal_speed_px_s, double decay_s, double blur_sigma_px) {
+  CHECK_GT(decay_s, 0.0);
+  CHECK_GE(blur_sigma_px, 0.0);
+  const double v = std::abs(normal_speed_px_s);
+  if (v == 0) return decay_s;
+  if (blur_sigma_px == 0) return 0.0;
+  const double r = blur_sigma_px / (v * decay_s);
+  const double a = InverseMillsRatioRoot(r);
+  // For very slow edges a + r loses digits (a ~ -r + 1/r): use the series.
+  const double a_plus_r = r > 1e3 ? 1.0 / r : a + r;
+  return blur_sigma_px / v * a_plus_r;
+}
+
+double BlurKernelSigmaPx(int kernel_size, double sigma) {
+  if (kernel_size <= 1) return 0.0;
+  const std::vector<float> k = GaussianKernel(kernel_size, sigma);
+  const int c = kernel_size / 2;
+  double var = 0, sum = 0;
+  for (int i = 0; i < kernel_size; ++i) {
+    var += static_cast<double>(k[i]) * (i - c) * (i - c);
+    sum += k[i];
+  }
+  return std::sqrt(var / sum);
+}
+
+}  // namespace evtrack

@@ -1,0 +1,41 @@
+#pragma once
+// The expected lag of the time surface's blurred negative ridge behind a
+// moving edge (the analysis in docs/lag.md; checked against the real
+// TimeSurface in tests/representations/lag_model_test.cc).
+//
+// Model: a straight edge moving at normal speed v [px/s]; a pixel the edge
+// crossed (tau = decay_s) ago holds 255 exp(-tau'/tau), i.e. behind the edge
+// the positive TS is the one-sided exponential exp(u / L), u <= 0 the signed
+// distance to the edge, L = v tau [px], and 0 ahead of it. Blurred by a
+// Gaussian of sigma [px] it becomes exp(u/L) Phi(-(u + sigma^2/L) / sigma)
+// (up to a constant), whose maximum (the negative image's minimum, where the
+// tracker puts the edge) lies at u* = -sigma (a + r), r = sigma / L, a the
+// root of phi(a) / Phi(a) = r (the inverse Mills ratio). The tracker then
+// sees the edge where it was
+//     lag = -u* / v = (sigma / v) (a + r)      seconds ago,
+// which tends to tau for slow edges (L << sigma: the ridge is the blurred
+// exponential's mean) and to 0 like (sigma / v) sqrt(2 ln(L / (sigma sqrt(2 pi))))
+// for fast ones. Pixel sampling and the bicubic read add less than a pixel
+// (the test bounds it).
+//
+// The event map of the latest N events spans a window W of event time; its
+// pixels are set to 255 whatever their age, so the blurred band is symmetric
+// and its centre lags the newest edge by W / 2 (EventMap's window middle).
+
+namespace evtrack {
+
+// The root a of phi(a) / Phi(a) = r for r > 0 (phi, Phi: the standard normal
+// density and distribution). Monotone decreasing in r.
+double InverseMillsRatioRoot(double r);
+
+// The lag [s] of the negative, blurred TS minimum behind an edge of normal
+// speed |normal_speed_px_s| (0: decay_s, the limit), for decay_s > 0 and
+// blur_sigma_px >= 0 (0: no blur, lag 0 for any v > 0).
+double TimeSurfaceLagS(double normal_speed_px_s, double decay_s, double blur_sigma_px);
+
+// The standard deviation [px] of the discrete Gaussian the tracking images
+// are blurred with (image_ops.h's GaussianKernel taps): 1.0 for the default
+// 5-tap binomial 1 4 6 4 1; 0 for kernel_size 1.
+double BlurKernelSigmaPx(int kernel_size, double sigma);
+
+}  // namespace evtrack

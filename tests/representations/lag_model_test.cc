@@ -1,0 +1,149 @@
+// The lag model (representations/lag_model.h) against the real TimeSurface
+// and EventMap on a synthetic edge moving at a known speed.
+#include "representations/lag_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/time.h"
+#include "representations/event_map.h"
+#include "representations/time_surface.h"
+#include "test_util.h"
+
+namespace evtrack {
+namespace {
+
+constexpr int kW = 420, kH = 24;
+
+// A vertical edge at x = v t crossing pixel column c at t = c / v: every row
+// of column c fires then (from column 0 at t = 0 on).
+EventStream MovingEdge(double v_px_s, int columns) {
+  EventStream s;
+  for (int c = 0; c < columns; ++c) {
+    const int64_t t = static_cast<int64_t>(std::llround(c / v_px_s * 1e9));
+    for (int y = 0; y < kH; ++y) s.Append(static_cast<uint16_t>(c), static_cast<uint16_t>(y), t, 1);
+  }
+  return s;
+}
+
+// Column of the minimum of the negative image along the middle row, on the
+// program's bicubic sampler, searched over [x0, x1] at 0.002 px.
+double MinimumColumn(const TrackingImage& img, double x0, double x1) {
+  double best = 1e30, best_x = x0;
+  for (double x = x0; x <= x1; x += 0.002) {
+    double v;
+    img.Sample(x, kH / 2, &v, nullptr, nullptr);
+    if (v < best) {
+      best = v;
+      best_x = x;
+    }
+  }
+  return best_x;
+}
+
+// The mean lag [s] of the TS minimum over 25 sub-pixel phases of the edge
+// around column 330.
+double MeasuredTsLag(double v_px_s, const TimeSurfaceOptions& o) {
+  const StereoRig rig = test::SmallRig(kW, kH);
+  TimeSurface ts(rig, CameraSide::kLeft, o);
+  const EventStream s = MovingEdge(v_px_s, 340);
+  double sum = 0;
+  int n = 0;
+  size_t fed = 0;
+  for (int k = 0; k < 25; ++k) {
+    const double x_e = 330.0 + k / 25.0;
+    const int64_t t = static_cast<int64_t>(std::llround(x_e / v_px_s * 1e9));
+    const size_t upto = s.UpperBound(t);
+    if (upto > fed) ts.AddEvents(s.SliceIndex(fed, upto));
+    fed = upto;
+    const auto img = ts.Build(t);
+    const double L = v_px_s * o.decay_s;
+    const double x_min = MinimumColumn(*img, std::max(2.0, x_e - 3 * L - 6), x_e + 4);
+    sum += (x_e - x_min) / v_px_s;
+    ++n;
+  }
+  return sum / n;
+}
+
+TEST(LagModel, InverseMillsRatioRootSolvesItsEquation) {
+  for (double r : {1e-3, 0.05, 0.3, 1.0, 3.0, 40.0, 5e3}) {
+    const double a = InverseMillsRatioRoot(r);
+    const double ratio =
+        std::exp(-0.5 * a * a) / std::sqrt(2 * M_PI) / (0.5 * std::erfc(-a / std::sqrt(2.0)));
+    if (r < 30) {
+      EXPECT_NEAR(ratio / r, 1.0, 1e-9) << r;
+    }
+    EXPECT_GT(InverseMillsRatioRoot(r), InverseMillsRatioRoot(r * 1.1)) << r;  // decreasing
+  }
+  EXPECT_NEAR(BlurKernelSigmaPx(5, 0.0), 1.0, 1e-6);  // binomial 1 4 6 4 1
+  EXPECT_EQ(BlurKernelSigmaPx(1, 0.0), 0.0);
+  EXPECT_NEAR(BlurKernelSigmaPx(15, 2.0), 2.0, 0.02);  // truncated at 3.5 sigma
+}
+
+TEST(LagModel, LimitsOfTheTimeSurfaceLag) {
+  const double tau = 0.03;
+  EXPECT_EQ(TimeSurfaceLagS(0.0, tau, 1.0), tau);
+  EXPECT_NEAR(TimeSurfaceLagS(0.01, tau, 1.0), tau, 1e-4);  // slow: the exponential's mean
+  EXPECT_EQ(TimeSurfaceLagS(100.0, tau, 0.0), 0.0);         // no blur: the ridge is the edge
+  double prev = tau;
+  for (double v : {1.0, 10.0, 30.0, 100.0, 300.0, 1000.0, 1e4}) {
+    const double lag = TimeSurfaceLagS(v, tau, 1.0);
+    EXPECT_LT(lag, prev) << v;  // faster edges lag less
+    EXPECT_GT(lag, 0) << v;
+    prev = lag;
+    // Longer decay or more blur: more lag.
+    EXPECT_GT(TimeSurfaceLagS(v, 2 * tau, 1.0), lag) << v;
+    EXPECT_GT(TimeSurfaceLagS(v, tau, 2.0), lag) << v;
+  }
+  EXPECT_EQ(TimeSurfaceLagS(-100.0, tau, 1.0), TimeSurfaceLagS(100.0, tau, 1.0));
+}
+
+TEST(LagModel, PredictsTheRealTimeSurfaceMinimumOnAMovingEdge) {
+  TimeSurfaceOptions o;  // decay 30 ms, 5x5 binomial blur: the paper's
+  const double sigma = BlurKernelSigmaPx(o.blur_kernel, o.blur_sigma);
+  for (double v : {30.0, 100.0, 300.0, 1000.0}) {
+    const double model = TimeSurfaceLagS(v, o.decay_s, sigma);
+    const double measured = MeasuredTsLag(v, o);
+    std::printf("edge %6.0f px/s: TS lag measured %6.2f ms, model %6.2f ms\n", v, 1e3 * measured,
+                1e3 * model);
+    // Pixel sampling and the bicubic read: within a quarter pixel of motion.
+    EXPECT_NEAR(measured, model, 0.25 / v) << v;
+  }
+  // A shorter decay lags less, as the model says.
+  o.decay_s = 0.01;
+  const double model = TimeSurfaceLagS(100.0, o.decay_s, sigma);
+  EXPECT_NEAR(MeasuredTsLag(100.0, o), model, 0.25 / 100.0);
+  EXPECT_LT(model, TimeSurfaceLagS(100.0, 0.03, sigma));
+}
+
+TEST(LagModel, EventMapCentreLagsByHalfItsWindow) {
+  // A band of 2..4 columns (about the blur's width) has one minimum, at its
+  // centre: W / 2 behind the newest event. A wider band is flat inside (every
+  // pixel 255 before the blur), so its "lag" is anywhere in [0, W]: wherever
+  // the prediction put the points; W / 2 is its centre.
+  const StereoRig rig = test::SmallRig(kW, kH);
+  for (int columns : {2, 3, 4})
+    for (double v : {100.0, 400.0}) {
+      EventMapOptions o;
+      o.num_events = columns * kH;  // the latest `columns` columns
+      EventMap em(rig, CameraSide::kLeft, o);
+      em.AddEvents(MovingEdge(v, 331).All());  // up to the edge at column 330
+      const double x_e = 330.0;
+      const auto img = em.Build(static_cast<int64_t>(std::llround(x_e / v * 1e9)));
+      const double x_min = MinimumColumn(*img, 300, 338);
+      const double window_s = (columns - 1) / v;  // newest - oldest event used
+      EXPECT_NEAR((x_e - x_min) / v, window_s / 2, 0.01 / v) << columns << " columns at " << v << " px/s";
+    }
+  // Wide: flat bottom (0 over the inner columns).
+  EventMapOptions o;
+  o.num_events = 40 * kH;
+  EventMap em(rig, CameraSide::kLeft, o);
+  em.AddEvents(MovingEdge(100.0, 331).All());
+  const auto img = em.Build(static_cast<int64_t>(std::llround(3.3 * 1e9)));
+  EXPECT_EQ(img->at(300, kH / 2), img->at(320, kH / 2));
+}
+
+}  // namespace
+}  // namespace evtrack
