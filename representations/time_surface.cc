@@ -172,7 +172,15 @@ std::shared_ptr<const TrackingImage> TimeSurface::BuildPositiveImage(int64_t t_n
 
 std::shared_ptr<const TrackingImage> TimeSurface::Build(int64_t t_ns) {
   std::vector<float> values(t_last_rel_.size());
-  if (options_.median_filter > 0) {
+  if (options_.quantize_8bit) {
+    Positive(t_ns, positive_.data());
+    for (float& v : positive_) v = std::min(255.f, std::max(0.f, std::nearbyint(v)));
+    if (options_.median_filter > 0)
+      MedianFilter(positive_.data(), rect_.width(), rect_.height(), options_.median_filter, positive_.data());
+    blur_.BlurNegative(positive_.data(), values.data());
+    // 255 - round(blurred): the negative of the 8-bit blurred image.
+    for (float& v : values) v = 255.f - std::min(255.f, std::max(0.f, std::nearbyint(255.f - v)));
+  } else if (options_.median_filter > 0) {
     Positive(t_ns, positive_.data());
     MedianFilter(positive_.data(), rect_.width(), rect_.height(), options_.median_filter, positive_.data());
     blur_.BlurNegative(positive_.data(), values.data());

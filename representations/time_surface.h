@@ -3,7 +3,9 @@
 // at a query time t
 //   I(x) = 255 * exp(-(t - t_last(x)) / decay)   (0 where no event yet),
 // then optionally a median filter (the reference uses 3x3), then the
-// tracking image Ibar = 255 - G * I (Gaussian, 5x5 by default).
+// tracking image Ibar = 255 - G * I (Gaussian, 5x5 by default); with
+// quantize_8bit, I and G * I are rounded to integers (round half to even) as
+// the original's 8-bit images are.
 //
 // Cost: AddEvents is O(1) per event (one LUT read, one store). Build is
 // O(W*H) per frame in ONE pass over the rows (decay with a polynomial exp,
@@ -34,6 +36,10 @@ struct TimeSurfaceOptions {
   double blur_sigma = 0.0;        // <= 0: from the size (OpenCV rule; 5 -> binomial 1 4 6 4 1)
   std::string polarity = "both";  // both | on | off
   int median_filter = 0;          // 0 = off, 3 or 5 (reference: 3)
+  // The original's 8-bit images: the positive TS rounded to an integer in
+  // 0..255 before the median filter (cv::Mat::convertTo CV_8U), and the
+  // blurred image rounded again before the negative (GaussianBlur on mono8).
+  bool quantize_8bit = false;
 
   template <class Self, class V>
   static void Fields(Self& s, V&& v) {
@@ -42,6 +48,7 @@ struct TimeSurfaceOptions {
     v("blur_sigma", s.blur_sigma);
     v("polarity", s.polarity);
     v("median_filter", s.median_filter);
+    v("quantize_8bit", s.quantize_8bit);
   }
 
   // Reads the keys above from `r` and calls r.Finish(); throws Error naming

@@ -8,14 +8,21 @@
 #include <limits>
 
 #include "costs/alignment_cost.h"
+#include "costs/esvo_alignment.h"
 
 namespace evtrack {
 
-const char* LambdaModeName(LambdaMode m) { return m == LambdaMode::kEsvo ? "esvo" : "canonical"; }
+const char* LambdaModeName(LambdaMode m) {
+  return m == LambdaMode::kEsvo ? "esvo" : (m == LambdaMode::kEsvoLiteral ? "esvo_literal" : "canonical");
+}
 
 bool ParseLambdaMode(const std::string& name, LambdaMode* m) {
   if (name == "esvo") {
     *m = LambdaMode::kEsvo;
+    return true;
+  }
+  if (name == "esvo_literal") {
+    *m = LambdaMode::kEsvoLiteral;
     return true;
   }
   if (name == "canonical") {
@@ -85,6 +92,42 @@ DegeneracyResult DegeneracyAnalyzer::Analyze(const TrackingImage& image, const P
   LinearizeAlignment(image, cam, points_ref, *se3_, nullptr, x, true, options_.esvo_batch_size, &ne);
   return DegeneracyFromBatches(ne.H_canonical_batches, options_.esvo_batch_size,
                                static_cast<int>(points_ref.size()), ne.points_valid);
+}
+
+double EsvoLiteralReportedLambda(const std::vector<double>& minima, double threshold) {
+  double lambda = 0.0;  // the original starts from 0
+  for (double m : minima) {
+    lambda = std::max(lambda, m);
+    if (m < threshold) break;
+  }
+  return lambda;
+}
+
+void DegeneracyAnalyzer::AnalyzeEsvoLiteral(const TrackingImage& image, const PinholeCamera& cam,
+                                            const std::vector<Eigen::Vector3d>& points_ref,
+                                            const SE3& T_cur_ref, DegeneracyResult* out) const {
+  out->esvo_literal_batch_minima.clear();
+  out->lambda_esvo_literal_min = 0.0;
+  const int n = static_cast<int>(points_ref.size());
+  if (n == 0) return;
+  const EsvoSobelImage sobel(image);
+  const SE3 T_ref_cur = T_cur_ref.inverse();
+  const int bs = options_.esvo_batch_size;
+  const int n_batches = std::max(n / bs, 1);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int b = 0; b < n_batches; ++b) {
+    Matrix6d H = Matrix6d::Zero();
+    double row[6], r;
+    for (int i = b * bs; i < std::min((b + 1) * bs, n); ++i) {
+      EsvoResidualAndRow(image, &sobel, cam, points_ref[i], T_ref_cur, &r, row);
+      const Eigen::Map<const Vector6d> J(row);
+      H.noalias() += J * J.transpose();
+    }
+    const double m = LambdaMin(H / 65025.0, nullptr);
+    out->esvo_literal_batch_minima.push_back(m);
+    lowest = std::min(lowest, m);
+  }
+  out->lambda_esvo_literal_min = lowest;
 }
 
 }  // namespace evtrack

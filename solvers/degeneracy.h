@@ -21,6 +21,17 @@
 //    `esvo_batch_size` (a trailing partial batch is dropped, as in ESVO,
 //    unless there is less than one full batch), lambda_esvo = minimum over
 //    batches of lambda_min(H_batch).
+//  * esvo_literal: the original's own computation (ESVO_extension
+//    RegProblemSolverLM.cpp, evalDegeneracy, and RegProblemLM.cpp, df):
+//    J rows of costs/esvo_alignment.h with the original's sampling (Sobel/8
+//    gradient of the negative image, bilinear, small-motion projection
+//    Jacobian at p_ref; increment on T_ref_cur), unweighted, H = J^T J / 255^2
+//    over max(n / esvo_batch_size, 1) batches; per-batch minimum eigenvalues
+//    in esvo_literal_batch_minima. The frame is degenerate iff a batch is
+//    below lambda_th, i.e. iff lambda_esvo_literal_min < lambda_th (what a
+//    policy thresholds); the value the original LOGS is the MAXIMUM of the
+//    per-batch minima up to the first degenerate batch
+//    (EsvoLiteralReportedLambda), which is what frames.csv reports.
 // Eigenvalues of a 6x6 symmetric matrix via Eigen's SelfAdjointEigenSolver.
 //
 // The per-point terms are those of the alignment cost's first linearisation
@@ -41,9 +52,9 @@
 
 namespace evtrack {
 
-enum class LambdaMode { kCanonical, kEsvo };
+enum class LambdaMode { kCanonical, kEsvo, kEsvoLiteral };
 const char* LambdaModeName(LambdaMode m);
-bool ParseLambdaMode(const std::string& name, LambdaMode* m);  // canonical|esvo
+bool ParseLambdaMode(const std::string& name, LambdaMode* m);  // canonical|esvo|esvo_literal
 
 struct DegeneracyOptions {
   int esvo_batch_size = 300;
@@ -64,7 +75,15 @@ struct DegeneracyResult {
   double lambda_esvo = 0.0;
   int esvo_batches = 0;
   int points_valid = 0;  // points that contributed (in the mask, z > 0)
-  double Lambda(LambdaMode m) const { return m == LambdaMode::kEsvo ? lambda_esvo : lambda_canonical; }
+  // esvo_literal only (DegeneracyAnalyzer::AnalyzeEsvoLiteral): per-batch
+  // minimum eigenvalues and their minimum.
+  std::vector<double> esvo_literal_batch_minima;
+  double lambda_esvo_literal_min = 0.0;
+  double Lambda(LambdaMode m) const {
+    return m == LambdaMode::kEsvo
+               ? lambda_esvo
+               : (m == LambdaMode::kEsvoLiteral ? lambda_esvo_literal_min : lambda_canonical);
+  }
 };
 
 // The result from UNWEIGHTED canonical J^T J partial sums over consecutive
@@ -73,12 +92,22 @@ struct DegeneracyResult {
 DegeneracyResult DegeneracyFromBatches(const std::vector<Matrix6d>& H_canonical_batches, int batch_size,
                                        int n_points, int points_valid);
 
+// The lambda the original logs: max of minima[0..b] where b is the first
+// batch below `threshold` (the last batch if none is).
+double EsvoLiteralReportedLambda(const std::vector<double>& minima, double threshold);
+
 class DegeneracyAnalyzer {
  public:
   explicit DegeneracyAnalyzer(const DegeneracyOptions& options = DegeneracyOptions());
   // cam: the rectified (distortion-free) camera of the image.
   DegeneracyResult Analyze(const TrackingImage& image, const PinholeCamera& cam,
                            const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref) const;
+
+  // Fills out->esvo_literal_batch_minima and lambda_esvo_literal_min (the
+  // rest of *out untouched).
+  void AnalyzeEsvoLiteral(const TrackingImage& image, const PinholeCamera& cam,
+                          const std::vector<Eigen::Vector3d>& points_ref, const SE3& T_cur_ref,
+                          DegeneracyResult* out) const;
 
   int batch_size() const { return options_.esvo_batch_size; }
 

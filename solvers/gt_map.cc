@@ -16,6 +16,8 @@ bool GtMapOptions::Check(std::string* why) const {
   if (!(rate_hz > 0.0 && rate_hz <= 1000.0))
     return fail("rate_hz", "must be in (0, 1000], got " + std::to_string(rate_hz));
   if (min_points < 1) return fail("min_points", "must be >= 1, got " + std::to_string(min_points));
+  if (min_events_per_pixel < 1 || min_events_per_pixel > 255)
+    return fail("min_events_per_pixel", "must be in 1..255, got " + std::to_string(min_events_per_pixel));
   if (!(min_depth_m > 0.0)) return fail("min_depth_m", "must be > 0");
   if (!(max_depth_m > min_depth_m)) return fail("max_depth_m", "must be > min_depth_m");
   if (!(max_depth_offset_s >= 0.0)) return fail("max_depth_offset_s", "must be >= 0");
@@ -66,14 +68,15 @@ Status GtMapBuilder::Refresh(int64_t t_ns, const EventStream& recent_left, SemiD
       y = static_cast<int>(std::lround(r.y()));
     }
     if (x < 0 || y < 0 || x >= W || y >= H) continue;
-    hit_[static_cast<size_t>(y) * W + x] = 1;
+    uint8_t& h = hit_[static_cast<size_t>(y) * W + x];
+    if (h < 255) ++h;
   }
   const SE3 T_world_rect = T_world_raw * rig_.T_rect_raw_left().inverse();
   std::vector<MapPoint> pts;
   for (int y = 0; y < H; ++y) {
     for (int x = 0; x < W; ++x) {
       const size_t k = static_cast<size_t>(y) * W + x;
-      if (!hit_[k]) continue;
+      if (hit_[k] < options_.min_events_per_pixel) continue;
       const double z = depth_buf_[k];
       if (!(z >= options_.min_depth_m && z <= options_.max_depth_m)) continue;
       MapPoint mp;

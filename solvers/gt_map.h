@@ -2,8 +2,10 @@
 // Ground-truth local map (`--map gt`): the tracker is judged against a
 // perfect semi-dense map built from ground-truth depth.
 //
-// At a refresh time t: the rectified left pixels that received at least one
-// left event in [t - event_window_s, t], with valid depth (0 < z within
+// At a refresh time t: the rectified left pixels that received at least
+// min_events_per_pixel left events in [t - event_window_s, t] (1: every pixel
+// with an event, noise included; 2 drops most isolated noise events, a
+// stand-in for a mapper that keeps only matched edges), with valid depth (0 < z within
 // [min_depth_m, max_depth_m]) in the depth frame nearest to t (at most
 // max_depth_offset_s away), are back-projected with the rectified camera at
 // that depth and placed in the WORLD frame with the ground-truth pose at the
@@ -33,6 +35,7 @@ struct GtMapOptions {
   double min_depth_m = 0.05;
   double max_depth_m = 1000.0;
   double max_depth_offset_s = 0.03;  // depth frame must lie this close to t
+  int min_events_per_pixel = 1;      // events in the window for a pixel to become a point (1..255)
 
   template <class Self, class V>
   static void Fields(Self& s, V&& v) {
@@ -42,6 +45,7 @@ struct GtMapOptions {
     v("min_depth_m", s.min_depth_m);
     v("max_depth_m", s.max_depth_m);
     v("max_depth_offset_s", s.max_depth_offset_s);
+    v("min_events_per_pixel", s.min_events_per_pixel);
   }
   void Read(YamlReader& r) { ReadFields(r, this); }
   bool Check(std::string* why) const;  // keys named "gt_map.*"

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "costs/alignment_cost.h"
+#include "costs/esvo_alignment.h"
 
 namespace evtrack {
 
@@ -59,25 +60,32 @@ LeanSolverSummary SolveAlignmentLean(const TrackingImage& image, const PinholeCa
                                      const LeanSolverOptions& options, double* x,
                                      const AlignmentNormalEquations* first = nullptr);
 
-// ESVO's iteration scheme (ESVO_NOTES.md, "Tracker"), on this project's
-// residual and exact Jacobian (not ESVO's Sobel gradient and small-motion
-// projection Jacobian): the points in the given order form batches of
-// batch_size (a trailing partial batch dropped unless there is less than one
-// full batch); outer iteration k linearises batch k mod n_batches at the
-// current pose, ESVO-weighted (LinearizeOptions::esvo_weighting), and takes
-// ONE damped Gauss-Newton step on it in the tangent of param.manifold():
-// (H + mu diag(H)) delta = -g with mu = 0 first (Eigen's LM starts with a
-// trust region far larger than a tracking step) and mu = 1e-4, 1e-3, ... up to
-// 10 tries until the batch's robust cost decreases (no decrease: stop,
-// CONVERGENCE). Stops after max_iterations steps (NO_CONVERGENCE) or on a
-// step |x - x_new| <= ptol (|x| + ptol) (CONVERGENCE, step taken). ftol is
-// ignored, as ESVO ignores the relative-reduction status. initial/final cost
-// are over ALL points (two cost-only passes). 300 points per step instead of
-// all of them: the cheap scheme, for comparison with the reference.
+// The original's iteration scheme (ESVO_extension RegProblemSolverLM.cpp,
+// solve_analytical; RegProblemLM.cpp), transcribed: the points in the given
+// order form max(n / batch_size, 1) batches (batch k = points
+// [k bs, min((k+1) bs, n)), so a trailing partial batch is never used);
+// outer iteration k restarts Eigen's MINPACK Levenberg-Marquardt
+// (unsupported/Eigen/NonLinearOptimization, the module the original uses;
+// parameters reset once: factor 100, ftol = function_tolerance, xtol =
+// parameter_tolerance, maxfev = 8 max_iterations) at a zero increment on batch
+// k mod n_batches, takes ONE minimizeOneStep (Jacobian at zero; its inner
+// loop may retry with a larger damping) and composes the step on the left of
+// T_ref_cur (costs/esvo_alignment.h). Stops after max_iterations steps
+// (NO_CONVERGENCE) or when Eigen reports status 2 or 3 (small step,
+// CONVERGENCE); status 1 (small reduction) is ignored, as the original does.
+// Residuals/rows by `sampling` (costs/esvo_alignment.h); the robust loss
+// weights the residual by sqrt(rho'(r^2)) only (residual_only_weighting, the
+// original's IRLS) or residual and row by Ceres' corrector. The parameter
+// block x (layout of `param`) is converted to a pose in and out: the steps
+// are the original's increments whatever `param` is. initial/final cost =
+// sum_i 0.5 rho(r_i^2) over ALL points with the chosen sampling.
 struct EsvoBatchedOptions {
   int max_iterations = 10;
-  double parameter_tolerance = 1e-6;
+  double parameter_tolerance = 1e-3;  // Eigen LM xtol (the original: 1e-3)
+  double function_tolerance = 1e-3;   // Eigen LM ftol (the original: 1e-3; only its status 3 uses it)
   int batch_size = 300;
+  EsvoSampling sampling = EsvoSampling::kBicubic;
+  bool residual_only_weighting = true;
 };
 LeanSolverSummary SolveAlignmentEsvoBatched(const TrackingImage& image, const PinholeCamera& cam,
                                             const std::vector<Eigen::Vector3d>& points_ref,

@@ -10,7 +10,7 @@ namespace evtrack {
 
 int SelectMapPoints(const SemiDenseMap& map, const SE3& T_world_cam_init, const PinholeCamera& cam,
                     const TrackingImage& image, int max_points, uint64_t seed,
-                    std::vector<Eigen::Vector3d>* points_ref, SE3* T_cur_ref_init) {
+                    std::vector<Eigen::Vector3d>* points_ref, SE3* T_cur_ref_init, bool whole_map) {
   const SE3 T_ref_world = map.T_world_ref.inverse();
   *T_cur_ref_init = T_world_cam_init.inverse() * map.T_world_ref;
   const SE3 T_cur_world = T_world_cam_init.inverse();
@@ -20,7 +20,7 @@ int SelectMapPoints(const SemiDenseMap& map, const SE3& T_world_cam_init, const 
   candidates.reserve(map.points.size());
   for (size_t i = 0; i < map.points.size(); ++i) {
     double u, v;
-    if (ProjectRectified(cam, R * map.points[i].p_world + t, &u, &v) && image.IsValid(u, v))
+    if (whole_map || (ProjectRectified(cam, R * map.points[i].p_world + t, &u, &v) && image.IsValid(u, v)))
       candidates.push_back(static_cast<uint32_t>(i));
   }
   const size_t n = candidates.size();

@@ -13,6 +13,7 @@ YAML::Node RepresentationPolicy::ToYaml() const {
   YAML::Node n;
   n["name"] = name();
   n["lambda_mode"] = LambdaModeName(lambda_mode_);
+  n["resample_on_switch"] = resample_on_switch_;
   return n;
 }
 
@@ -77,15 +78,18 @@ std::unique_ptr<RepresentationPolicy> CreatePolicy(const std::string& name, Yaml
     throw Error(msg);
   }
   LambdaMode mode = LambdaMode::kEsvo;
+  bool resample = false;
   if (options) {
+    options->Get("resample_on_switch", &resample);
     options->Ignore("name");
     std::string mode_name = LambdaModeName(mode);
     options->Get("lambda_mode", &mode_name);
     if (!ParseLambdaMode(mode_name, &mode))
-      options->Fail("lambda_mode", "must be esvo or canonical, got '" + mode_name + "'");
+      options->Fail("lambda_mode", "must be esvo, canonical or esvo_literal, got '" + mode_name + "'");
   }
   std::unique_ptr<RepresentationPolicy> p = it->second(options);
   p->set_lambda_mode(mode);
+  p->set_resample_on_switch(resample);
   return p;
 }
 

@@ -12,13 +12,15 @@
 //         lambda in `lambda_mode`, esvo by default so 31 means what the
 //         paper meant). Decided afresh every frame, no hysteresis.
 // YAML options (block `policy:` of a tracker config): name, lambda_mode
-// (esvo|canonical), lambda_threshold (tsem only).
+// (esvo|canonical|esvo_literal), resample_on_switch (false), lambda_threshold
+// (tsem only).
 //
 // Adding a policy (hysteresis, event rate, ...): one class deriving from
 // RepresentationPolicy and one line in RegisterBuiltinPolicies()
 // (representation_policy.cc), or a RegisterPolicy() call before use.
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,11 +38,16 @@ struct FrameContext {
   int frame_index = 0;
   double lambda_canonical = 0.0;
   double lambda_esvo = 0.0;
+  double lambda_esvo_literal_min = 0.0;  // lambda_mode esvo_literal only (solvers/degeneracy.h)
   uint64_t events_total = 0;             // left events seen so far
   uint64_t events_since_last_frame = 0;  // left events since the previous frame
   bool has_previous = false;
   RepresentationKind previous = RepresentationKind::kTs;
-  double Lambda(LambdaMode m) const { return m == LambdaMode::kEsvo ? lambda_esvo : lambda_canonical; }
+  double Lambda(LambdaMode m) const {
+    return m == LambdaMode::kEsvo
+               ? lambda_esvo
+               : (m == LambdaMode::kEsvoLiteral ? lambda_esvo_literal_min : lambda_canonical);
+  }
 };
 
 class RepresentationPolicy {
@@ -55,11 +62,21 @@ class RepresentationPolicy {
   // Mode in which `lambda` of the FrameRecord is reported.
   LambdaMode lambda_mode() const { return lambda_mode_; }
   void set_lambda_mode(LambdaMode m) { lambda_mode_ = m; }
+  // The threshold a degenerate frame is judged by (tsem), -infinity for
+  // policies without one: the esvo_literal lambda reported in frames.csv is
+  // the original's max of batch minima up to the first batch below it.
+  virtual double lambda_threshold_or_none() const { return -std::numeric_limits<double>::infinity(); }
+  // policy.resample_on_switch: on a frame tracked on the EM, draw a new point
+  // sample on the EM (the original's TSEM calls resetRegProblem again)
+  // instead of reusing the TS sample (evtrack's default).
+  bool resample_on_switch() const { return resample_on_switch_; }
+  void set_resample_on_switch(bool b) { resample_on_switch_ = b; }
   // The policy's options as YAML (effective configuration).
   virtual YAML::Node ToYaml() const;
 
  private:
   LambdaMode lambda_mode_ = LambdaMode::kEsvo;
+  bool resample_on_switch_ = false;
 };
 
 // Reads the remaining keys of `options` (name and lambda_mode are read by
@@ -97,6 +114,7 @@ class TsEmThresholdPolicy : public RepresentationPolicy {
   }
   bool MayUse(RepresentationKind) const override { return true; }
   double lambda_threshold() const { return lambda_threshold_; }
+  double lambda_threshold_or_none() const override { return lambda_threshold_; }
   YAML::Node ToYaml() const override;
 
  private:

@@ -13,6 +13,7 @@ TrackJudgement TrackJudgement::FromTracker(const TrackerOptions& options) {
   j.max_jump_m = options.max_jump_m;
   j.max_jump_deg = options.max_jump_deg;
   j.min_inlier_fraction = options.min_inlier_fraction;
+  j.reject = options.reject != "never";
   return j;
 }
 
@@ -31,6 +32,7 @@ bool TrackJudgement::PlausibleSolution(const SE3& T_cur_ref_init, const SE3& T_c
     *why = "non-finite solution";
     return false;
   }
+  if (!reject) return true;
   const SE3 delta = T_cur_ref * T_cur_ref_init.inverse();
   const double jump_m = delta.translation().norm();
   const double jump_deg = RotationAngle(delta.rotation()) * 180.0 / M_PI;
@@ -46,6 +48,7 @@ bool TrackJudgement::PlausibleSolution(const SE3& T_cur_ref_init, const SE3& T_c
 
 bool TrackJudgement::Supported(int points_sampled, int points_valid, int points_inlier,
                                std::string* why) const {
+  if (!reject) return true;
   if (points_valid < min_valid_points) {
     *why = "too few valid points at the solution (" + std::to_string(points_valid) + " < " +
            std::to_string(min_valid_points) + ")";

@@ -13,6 +13,10 @@
 //     sampled points inliers (residual <= inlier_residual) -> "too few valid
 //     points at the solution (...)" / "too few inliers at the solution (...)".
 //
+// With tracker.reject: never (the original, which never rejects a frame) only
+// the rules that make a solve impossible remain: (1) and the non-finite test
+// of (2); the jump test and (3) pass every frame.
+//
 // Each check returns true when the frame passes, else false with the reason
 // (the FrameRecord's lost_reason) in *why. They are separate so that a
 // solver can skip counting inliers (3) when the pose already failed (2).
@@ -29,6 +33,7 @@ struct TrackJudgement {
   double max_jump_m = 0.1;
   double max_jump_deg = 10.0;
   double min_inlier_fraction = 0.05;
+  bool reject = true;  // false: tracker.reject never (see above)
 
   static TrackJudgement FromTracker(const TrackerOptions& options);
 

@@ -11,6 +11,7 @@
 
 #include "core/projection.h"
 #include "costs/alignment_cost.h"
+#include "costs/esvo_alignment.h"
 #include "costs/robust_loss.h"
 #include "solvers/lean_solver.h"
 #include "solvers/point_selection.h"
@@ -107,6 +108,26 @@ bool TrackerOptions::Check(std::string* why) const {
   if (min_valid_points > max_points)
     return fail("min_valid_points", "must be <= tracker.max_points (" + std::to_string(max_points) +
                                         "), got " + std::to_string(min_valid_points));
+  if (loss_weighting != "ceres" && loss_weighting != "residual_only")
+    return fail("loss_weighting", "must be ceres or residual_only, got '" + loss_weighting + "'");
+  EsvoSampling sampling_kind;
+  if (!ParseEsvoSampling(sampling, &sampling_kind))
+    return fail("sampling", "must be bicubic or bilinear_sobel, got '" + sampling + "'");
+  if (solver_kind != TrackerSolver::kEsvoBatched && loss_weighting != "ceres")
+    return fail("loss_weighting", "'" + loss_weighting + "' needs tracker.solver: esvo_batched (" +
+                                      TrackerSolverName(solver_kind) + " uses Ceres' corrector)");
+  if (solver_kind != TrackerSolver::kEsvoBatched && sampling != "bicubic")
+    return fail("sampling", "'" + sampling + "' needs tracker.solver: esvo_batched (" +
+                                TrackerSolverName(solver_kind) + " samples bicubically)");
+  if (solver_kind == TrackerSolver::kEsvoBatched && parameterization != "cayley")
+    return fail("parameterization",
+                "esvo_batched steps in the original's increment (Cayley on T_ref_cur); "
+                "set cayley, got '" +
+                    parameterization + "'");
+  if (reject != "evtrack" && reject != "never")
+    return fail("reject", "must be evtrack or never, got '" + reject + "'");
+  if (point_pool != "visible" && point_pool != "whole_map")
+    return fail("point_pool", "must be visible or whole_map, got '" + point_pool + "'");
   const std::vector<std::string> models = MotionModelNames();
   if (std::find(models.begin(), models.end(), motion_model) == models.end()) {
     std::string known;
@@ -147,7 +168,7 @@ int Tracker::SelectPoints(const SemiDenseMap& map, const SE3& T_world_cam_init, 
                           const TrackingImage& image, uint64_t seed, std::vector<Eigen::Vector3d>* points_ref,
                           SE3* T_cur_ref_init) const {
   return SelectMapPoints(map, T_world_cam_init, cam, image, options_.max_points, seed, points_ref,
-                         T_cur_ref_init);
+                         T_cur_ref_init, options_.point_pool == "whole_map");
 }
 
 TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
@@ -181,7 +202,10 @@ TrackResult Tracker::Solve(const TrackingImage& image, const PinholeCamera& cam,
     EsvoBatchedOptions eo;
     eo.max_iterations = options_.max_iterations;
     eo.parameter_tolerance = options_.parameter_tolerance;
+    eo.function_tolerance = options_.function_tolerance;
     eo.batch_size = options_.esvo_batch_size;
+    CHECK(ParseEsvoSampling(options_.sampling, &eo.sampling));
+    eo.residual_only_weighting = options_.loss_weighting == "residual_only";
     const LeanSolverSummary summary =
         SolveAlignmentEsvoBatched(image, cam, points_ref, *param_, loss_.get(), eo, x.data());
     rec.iterations = summary.iterations;

@@ -79,6 +79,16 @@ struct TrackerOptions {
   double min_inlier_fraction = 0.05;  // of the sampled points, at the solution
   std::string motion_model =
       "constant_velocity";  // solvers/vo/motion_model.h: none (last pose, as ESVO) | constant_velocity
+  // The original's choices (costs/esvo_alignment.h), esvo_batched only:
+  std::string loss_weighting = "ceres";  // ceres (residual and Jacobian) | residual_only (the original)
+  std::string sampling = "bicubic";      // bicubic (exact derivatives) | bilinear_sobel (the original)
+  // Which map points are sampled (solvers/point_selection.h): visible (those
+  // inside the image at the initial pose) | whole_map (the original).
+  std::string point_pool = "visible";
+  // Lost-frame rules (solvers/track_judgement.h): evtrack (jump, inliers,
+  // support) | never (the original never rejects a frame; only an
+  // impossible or non-finite solve is lost).
+  std::string reject = "evtrack";
 
   template <class Self, class V>
   static void Fields(Self& s, V&& v) {
@@ -101,6 +111,10 @@ struct TrackerOptions {
     v("inlier_residual", s.inlier_residual);
     v("min_inlier_fraction", s.min_inlier_fraction);
     v("motion_model", s.motion_model);
+    v("loss_weighting", s.loss_weighting);
+    v("sampling", s.sampling);
+    v("point_pool", s.point_pool);
+    v("reject", s.reject);
   }
   // Reads the keys above, then Finish() and Check(); throws Error naming the file and key.
   void Read(YamlReader& r);

@@ -247,9 +247,11 @@ Status Odometry::Tick(int64_t t, const Frame** frame_out) {
   f.ts = ts_->Build(t);
   rec.ts_build_ms = timer.ElapsedMs();
   timer.Restart();
+  const bool whole_map = config_.tracker.point_pool == "whole_map";
   SelectMapPoints(map_, f.T_world_cam_init, rig_.rectified, *f.ts, config_.tracker.max_points,
-                  MixSeed(options_.seed, static_cast<uint64_t>(k_)), &f.points_ref, &f.T_cur_ref_init);
-  const double select_ms = timer.ElapsedMs();
+                  MixSeed(options_.seed, static_cast<uint64_t>(k_)), &f.points_ref, &f.T_cur_ref_init,
+                  whole_map);
+  double select_ms = timer.ElapsedMs();
   timer.Restart();
   DegeneracyResult deg;
   if (linearizer_) {
@@ -268,12 +270,19 @@ Status Odometry::Tick(int64_t t, const Frame** frame_out) {
   rec.lambda_canonical = deg.lambda_canonical;
   rec.lambda_esvo = deg.lambda_esvo;
   rec.lambda = deg.Lambda(policy_->lambda_mode());
+  if (policy_->lambda_mode() == LambdaMode::kEsvoLiteral) {
+    analyzer_.AnalyzeEsvoLiteral(*f.ts, rig_.rectified, f.points_ref, f.T_cur_ref_init, &deg);
+    rec.lambda =
+        EsvoLiteralReportedLambda(deg.esvo_literal_batch_minima, policy_->lambda_threshold_or_none());
+    rec.degeneracy_ms = timer.ElapsedMs();
+  }
 
   FrameContext ctx;
   ctx.t_ns = t;
   ctx.frame_index = static_cast<int>(k_);
   ctx.lambda_canonical = deg.lambda_canonical;
   ctx.lambda_esvo = deg.lambda_esvo;
+  ctx.lambda_esvo_literal_min = deg.lambda_esvo_literal_min;
   ctx.events_total = result_.events_left;
   ctx.events_since_last_frame = result_.events_left - events_at_last_frame_;
   ctx.has_previous = has_prev_decision_;
@@ -287,6 +296,14 @@ Status Odometry::Tick(int64_t t, const Frame** frame_out) {
     timer.Restart();
     f.em = em_->Build(t);
     rec.em_build_ms = timer.ElapsedMs();
+    if (policy_->resample_on_switch() && policy_->MayUse(RepresentationKind::kTs)) {
+      // A new sample for the EM problem (its own seed stream), as the original's TSEM.
+      timer.Restart();
+      SelectMapPoints(map_, f.T_world_cam_init, rig_.rectified, *f.em, config_.tracker.max_points,
+                      MixSeed(MixSeed(options_.seed, static_cast<uint64_t>(k_)), 0x454d),  // "EM"
+                      &f.points_ref, &f.T_cur_ref_init, whole_map);
+      select_ms += timer.ElapsedMs();
+    }
   }
   rec.representation = RepresentationKindName(f.kind);
   rec.solve_ms = select_ms;

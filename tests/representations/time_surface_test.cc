@@ -132,6 +132,29 @@ TEST(TimeSurface, TrackingImageIsBlurredNegative) {
   EXPECT_EQ(img->at(0, 0), 255.f);
 }
 
+// ts.quantize_8bit: the original's mono8 images. The positive is rounded
+// before the blur and the blurred image after it, so every value is an
+// integer; without it the blurred impulse keeps its fraction.
+TEST(TimeSurface, Quantize8BitRoundsLikeTheOriginal) {
+  const StereoRig rig = SmallRig();
+  TimeSurfaceOptions o;  // 5x5 binomial blur
+  TimeSurface plain(rig, CameraSide::kLeft, o);
+  o.quantize_8bit = true;
+  TimeSurface q(rig, CameraSide::kLeft, o);
+  // One event 10 ms before the query: 255 exp(-1/3) = 182.71 -> 183.
+  const EventStream s = Stream({{20, 15, 0, 1}});
+  plain.AddEvents(s.All());
+  q.AddEvents(s.All());
+  const int64_t t = 10000000;
+  const auto a = plain.Build(t), b = q.Build(t);
+  for (float v : b->values()) ASSERT_EQ(v, std::nearbyint(v));
+  const double pos = 255.0 * std::exp(-1.0 / 3.0);
+  EXPECT_NEAR(a->at(20, 15), 255.0 - pos * 36.0 / 256.0, 1e-3);
+  EXPECT_EQ(b->at(20, 15), 255.f - std::nearbyint(183.0f * 36.f / 256.f));
+  EXPECT_EQ(b->at(22, 15), 255.f - std::nearbyint(183.0f * 6.f / 256.f));
+  EXPECT_NE(a->at(20, 15), b->at(20, 15));
+}
+
 TEST(TimeSurface, MedianFilterRemovesIsolatedEvent) {
   const StereoRig rig = SmallRig();
   TimeSurfaceOptions o = NoFilter();

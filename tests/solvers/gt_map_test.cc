@@ -69,6 +69,37 @@ TEST(GtMap, BackProjectsEventPixelsWithGroundTruthDepthAndPose) {
   for (const MapPoint& mp : map.points) EXPECT_NEAR((T_cam_world * mp.p_world).z(), 2.0, 1e-9);
 }
 
+// gt_map.min_events_per_pixel: 2 keeps only pixels with two or more events
+// in the window (issue 12, difference 10).
+TEST(GtMap, MinEventsPerPixelDropsSingleEventPixels) {
+  const StereoRig rig = test_scene::Rig();
+  PlaneDepth depth(rig.rectified.width, rig.rectified.height);
+  const Trajectory gt = Straight();
+  const int64_t t = 200 * kNsPerMs;
+  EventStream ev;
+  for (int i = 0; i < 600; ++i)  // 600 pixels, one event each
+    ev.Append(static_cast<uint16_t>(10 + i % 300), static_cast<uint16_t>(20 + i / 300), t - 15 * kNsPerMs + i,
+              1);
+  for (int i = 0; i < 30; ++i)  // 30 pixels (of row 40), two events each
+    for (int k = 0; k < 2; ++k)
+      ev.Append(static_cast<uint16_t>(10 + i), 40, t - 10 * kNsPerMs + 2 * i + k, 1);
+  ev.SortByTime();
+  GtMapOptions o;
+  o.min_points = 1;
+  for (int m : {1, 2, 3}) {
+    o.min_events_per_pixel = m;
+    GtMapBuilder b(o, rig, &gt, &depth);
+    SemiDenseMap map;
+    GtMapRefresh info;
+    ASSERT_TRUE(b.Refresh(t, ev, &map, &info).ok());
+    EXPECT_EQ(map.size(), m == 1 ? 630u : (m == 2 ? 30u : 0u)) << m;
+  }
+  std::string why;
+  o.min_events_per_pixel = 0;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("gt_map.min_events_per_pixel"), std::string::npos) << why;
+}
+
 TEST(GtMap, TooFewPointsKeepsThePreviousMap) {
   const StereoRig rig = test_scene::Rig();
   PlaneDepth depth(rig.rectified.width, rig.rectified.height);

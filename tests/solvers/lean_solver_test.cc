@@ -170,24 +170,8 @@ TEST(EsvoBatched, StepsOnBatchesAndConverges) {
   const SE3 e = r.T_cur_ref * c.T_cur_ref.inverse();
   EXPECT_LT(e.translation().norm(), 1e-3);
   EXPECT_LT(RotationAngle(e.rotation()), 0.05 * M_PI / 180.0);
-  // One iteration on one batch: the ESVO-weighted Gauss-Newton step of the
-  // first esvo_batch_size points alone (the rest never enter).
-  o.max_iterations = 1;
-  o.esvo_batch_size = 300;
-  const TrackResult one = SolveWith(s, o, "esvo_batched");
-  const auto param = CreatePoseParameterization(o.parameterization);
-  const auto loss = CreateLoss(o.loss, o.loss_scale);
-  std::vector<double> x(param->ambient_size()), xn(param->ambient_size());
-  param->FromPose(s.T_init, x.data());
-  LinearizeOptions lin;
-  lin.esvo_weighting = true;
-  AlignmentNormalEquations ne;
-  LinearizeAlignment(*s.img, s.cam, s.pts.data(), 300, *param, loss.get(), x.data(), lin, &ne);
-  const Vector6d delta = -ne.JtJ.ldlt().solve(ne.Jtr);
-  param->manifold()->Plus(x.data(), delta.data(), xn.data());
-  const SE3 d = param->ToPose(xn.data()).inverse() * one.T_cur_ref;
-  EXPECT_LT(d.translation().norm(), 1e-12);
-  EXPECT_EQ(one.record.iterations, 1);
+  // One step on one batch is the transcription of the original's
+  // (tests/solvers/esvo_literal_test.cc).
 }
 
 // tracker.solver is listed in every tracker config, and every value tracks.

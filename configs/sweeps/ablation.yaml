@@ -1,0 +1,51 @@
+# What each deviation from the original does (issue 12): the literal
+# ESVO_extension variants (configs/trackers/esvo/) and, one at a time, each
+# difference switched to evtrack's choice. Numbers in the name refer to the
+# list in README "The literal ESVO_extension mode". --map gt (ground-truth
+# map; the literal variants never reject a frame, evtrack's restart from
+# ground truth after a lost frame). Lambda statistics per run come from
+# frames.csv (scripts/lambda_stats).
+#   evtrack sweep --config configs/sweeps/ablation.yaml --out results/ablation --jobs 2
+# Reduced (README): --duration 3 --trials 1.
+name: ablation
+trials: 2
+seed: 1
+duration_s: -1
+sequences:
+  - simu_office_planar
+  - simu_checkerboard_planar
+  - simu_office_6dof
+  - simu_poster_6dof
+  - simu_checkerboard_6dof
+  - simu_office_hover
+variants:
+  # --- on the literal TS tracker
+  - {name: L-TS, config: ../trackers/esvo/ts.yaml}
+  - name: 1+2+3-ceres-solver
+    config: ../trackers/esvo/ts.yaml
+    overrides: {tracker.solver: ceres, tracker.sampling: bicubic, tracker.loss_weighting: ceres,
+                tracker.parameter_tolerance: 1.0e-6}
+  - {name: 2-weighting-ceres, config: ../trackers/esvo/ts.yaml, overrides: {tracker.loss_weighting: ceres}}
+  - {name: 3-sampling-bicubic, config: ../trackers/esvo/ts.yaml, overrides: {tracker.sampling: bicubic}}
+  - {name: 4-pool-visible, config: ../trackers/esvo/ts.yaml, overrides: {tracker.point_pool: visible}}
+  - {name: 5-no-median, config: ../trackers/esvo/ts.yaml, overrides: {representations.ts.median_filter: 0}}
+  - {name: 5-float-ts, config: ../trackers/esvo/ts.yaml, overrides: {representations.ts.quantize_8bit: false}}
+  - {name: 5-100hz, config: ../trackers/esvo/ts.yaml, overrides: {pipeline.tracking_rate_hz: 100}}
+  - {name: 8-const-velocity, config: ../trackers/esvo/ts.yaml, overrides: {tracker.motion_model: constant_velocity}}
+  - {name: 9-reject, config: ../trackers/esvo/ts.yaml, overrides: {tracker.reject: evtrack}}
+  - {name: 10-gt-map-2ev, config: ../trackers/esvo/ts.yaml, overrides: {gt_map.min_events_per_pixel: 2}}
+  - {name: evtrack-TS, config: ../trackers/ts.yaml}
+  # --- on the literal EM4000 tracker
+  - {name: L-EM4000, config: ../trackers/esvo/em4000.yaml}
+  - name: 6-em-at-rate
+    config: ../trackers/esvo/em4000.yaml
+    overrides: {representations.em.trigger: rate, representations.em.stamp: frame}
+  - {name: 6-em-stamp-frame, config: ../trackers/esvo/em4000.yaml, overrides: {representations.em.stamp: frame}}
+  - {name: evtrack-EM4000, config: ../trackers/em4000.yaml}
+  # --- on the literal TSEM4000 tracker (lambda_th = 31)
+  - {name: L-TSEM4000, config: ../trackers/esvo/tsem4000.yaml}
+  - {name: 4-lambda-esvo, config: ../trackers/esvo/tsem4000.yaml, overrides: {policy.lambda_mode: esvo}}
+  - {name: 7-reuse-sample, config: ../trackers/esvo/tsem4000.yaml, overrides: {policy.resample_on_switch: false}}
+  - {name: evtrack-TSEM4000, config: ../trackers/tsem4000.yaml}
+failed_lost_fraction: 0.1
+eval: {align: se3, assoc: unique, max_dt_s: 0.02, rpe_delta_s: 1.0}
