@@ -13,9 +13,7 @@ seed: 1
 duration_s: -1
 sequences:
   - simu_office_planar
-  - simu_checkerboard_planar
   - simu_office_6dof
-  - simu_poster_6dof
   - simu_checkerboard_6dof
   - simu_office_hover
 variants:

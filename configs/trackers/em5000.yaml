@@ -2,7 +2,8 @@
 name: em5000
 policy:
   name: em              # ts | em | tsem
-  lambda_mode: esvo     # lambda reported (and thresholded) in ESVO's units
+  lambda_mode: esvo     # lambda reported (and thresholded) in ESVO's units | canonical | esvo_literal
+  resample_on_switch: false  # true: a new point sample for the EM frame (the original's TSEM)
 representations:
   ts:
     decay_s: 0.03       # paper / ESVO: 30 ms
@@ -10,6 +11,7 @@ representations:
     blur_sigma: 0.0     # from the kernel size (binomial 1 4 6 4 1)
     polarity: both
     median_filter: 0
+    quantize_8bit: false  # true: the original's 8-bit images
   em:
     num_events: 5000      # N latest left events
     blur_kernel: 5
@@ -38,6 +40,10 @@ tracker:
   max_jump_m: 0.1
   max_jump_deg: 10.0
   motion_model: constant_velocity   # none (last pose, as ESVO) | constant_velocity
+  loss_weighting: ceres       # ceres | residual_only (the original; esvo_batched only)
+  sampling: bicubic           # bicubic | bilinear_sobel (the original; esvo_batched only)
+  point_pool: visible         # visible | whole_map (the original)
+  reject: evtrack             # evtrack (jump, inliers) | never (the original)
 degeneracy:
   esvo_batch_size: 300
 estimator:
@@ -53,3 +59,4 @@ gt_map:
   min_depth_m: 0.05
   max_depth_m: 1000.0
   max_depth_offset_s: 0.03
+  min_events_per_pixel: 1
