@@ -131,7 +131,7 @@ Status ReadDoubles(h5::Id file, const std::string& path, const std::string& name
   if (n <= 0 || n > 64)
     return Status::Error(path + ": dataset '" + name + "' has " + std::to_string(n) + " values");
   v->resize(static_cast<size_t>(n));
-  if (H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v->data()) < 0)
+  if (h5::Read(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, v->data()) < 0)
     return Status::Error(path + ": cannot read dataset '" + name + "' as numbers");
   return Status::Ok();
 }
@@ -147,7 +147,7 @@ Status ReadString(h5::Id file, const std::string& path, const std::string& name,
     h5::Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.get(), H5T_VARIABLE);
     char* p = nullptr;
-    if (H5Dread(ds.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0 || !p)
+    if (h5::Read(ds.get(), mem.get(), H5S_ALL, H5S_ALL, &p) < 0 || !p)
       return Status::Error(path + ": cannot read dataset '" + name + "'");
     *s = p;
     std::free(p);
@@ -158,7 +158,7 @@ Status ReadString(h5::Id file, const std::string& path, const std::string& name,
     std::string buf(n, '\0');
     h5::Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.get(), n);
-    if (H5Dread(ds.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &buf[0]) < 0)
+    if (h5::Read(ds.get(), mem.get(), H5S_ALL, H5S_ALL, &buf[0]) < 0)
       return Status::Error(path + ": cannot read dataset '" + name + "'");
     *s = buf.substr(0, buf.find('\0'));
   }

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "core/io/h5_filters.h"
+
 namespace evtrack {
 
 H5DepthWriter::~H5DepthWriter() {
@@ -115,7 +117,7 @@ Status H5DepthReader::Read(size_t i, std::vector<float>* depth_m) {
   const hsize_t start[3] = {hsize_t(i), 0, 0}, cnt[3] = {1, hsize_t(height_), hsize_t(width_)};
   H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, cnt, nullptr);
   h5::Handle mspace(H5Screate_simple(3, cnt, nullptr), H5Sclose);
-  if (H5Dread(depth_.get(), H5T_NATIVE_FLOAT, mspace.get(), fspace.get(), H5P_DEFAULT, depth_m->data()) < 0)
+  if (h5::Read(depth_.get(), H5T_NATIVE_FLOAT, mspace.get(), fspace.get(), depth_m->data()) < 0)
     return Status::Error(path_ + ": cannot read dataset 'depth' frame " + std::to_string(i) +
                          " (file truncated or damaged?)");
   for (float& d : *depth_m)

@@ -114,7 +114,7 @@ Status ReadRange1D(Id ds, Id mem_type, uint64_t begin, uint64_t count, void* buf
   if (H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, cnt, nullptr) < 0)
     return Status::Error(file_name + ": dataset '" + name + "': bad range " + std::to_string(begin));
   Handle mspace(H5Screate_simple(1, cnt, nullptr), H5Sclose);
-  if (H5Dread(ds, mem_type, mspace.get(), fspace.get(), H5P_DEFAULT, buf) < 0)
+  if (h5::Read(ds, mem_type, mspace.get(), fspace.get(), buf) < 0)
     return Status::Error(file_name + ": cannot read dataset '" + name + "' at element " +
                          std::to_string(begin) +
                          " (file truncated or damaged, or a compression filter is missing)");
@@ -313,7 +313,7 @@ Status H5EventReader::Open(const std::string& path, const H5EventLayout& layout,
     if (H5Sget_simple_extent_npoints(space.get()) != 1)
       return Status::Error(path + ": dataset '" + layout.t_offset + "' must hold exactly one value");
     int64_t off = 0;
-    if (H5Dread(d.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &off) < 0)
+    if (h5::Read(d.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, &off) < 0)
       return Status::Error(path + ": cannot read dataset '" + layout.t_offset +
                            "' (file truncated or damaged?)");
     r->t_offset_us_ = off;

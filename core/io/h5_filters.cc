@@ -1,5 +1,6 @@
 #include "core/io/h5_filters.h"
 
+#include <dlfcn.h>
 #include <hdf5.h>
 #include <lzf.h>
 
@@ -14,6 +15,21 @@
 namespace evtrack {
 
 namespace {
+
+// The chunk size the read in progress on this thread expects from the filter
+// at the head of its dataset's pipeline (h5::Read sets it; id -1: no check).
+struct ExpectedChunk {
+  H5Z_filter_t head = -1;
+  size_t bytes = 0;
+};
+thread_local ExpectedChunk t_expected;
+
+// A decoded chunk (REVERSE) from the pipeline's head filter must be the whole
+// chunk; 0 (failure) otherwise.
+size_t CheckDecoded(H5Z_filter_t id, unsigned flags, size_t n) {
+  if (n != 0 && (flags & H5Z_FLAG_REVERSE) && t_expected.head == id && n != t_expected.bytes) return 0;
+  return n;
+}
 
 // Largest chunk the filter will inflate to (a damaged chunk must not make it
 // allocate without bound).
@@ -54,6 +70,11 @@ size_t LzfFilter(unsigned flags, size_t cd_nelmts, const unsigned cd_values[], s
   }
 }
 
+size_t CheckedLzf(unsigned flags, size_t cd_nelmts, const unsigned cd_values[], size_t nbytes,
+                  size_t* buf_size, void** buf) {
+  return CheckDecoded(kH5FilterLzf, flags, LzfFilter(flags, cd_nelmts, cd_values, nbytes, buf_size, buf));
+}
+
 const H5Z_class2_t kLzfClass = {H5Z_CLASS_T_VERS,
                                 static_cast<H5Z_filter_t>(kH5FilterLzf),
                                 1,
@@ -61,9 +82,101 @@ const H5Z_class2_t kLzfClass = {H5Z_CLASS_T_VERS,
                                 "lzf (evtrack, liblzf)",
                                 nullptr,
                                 nullptr,
-                                LzfFilter};
+                                CheckedLzf};
+
+// libhdf5's own deflate, shuffle and fletcher32, re-registered under their
+// ids with the filter function wrapped by CheckDecoded; everything else of each
+// class (can_apply, set_local, name) is libhdf5's. H5Zregister refuses to
+// replace a predefined filter, so this uses libhdf5's internal H5Z_register
+// and the classes H5Z_DEFLATE, H5Z_SHUFFLE, H5Z_FLETCHER32 (exported by every
+// libhdf5 since 1.8.7, declared only in its private headers), looked up at run
+// time: a libhdf5 without them reads without the check (ChunkCheckActive()
+// says so, a test asserts it on the machines we support).
+using H5ZRegisterFn = herr_t (*)(const H5Z_class2_t*);
+const H5Z_class2_t* g_original[3] = {nullptr, nullptr, nullptr};  // deflate, shuffle, fletcher32
+bool g_check_active = false;
+
+template <int kIndex, H5Z_filter_t kId>
+size_t CheckedBuiltin(unsigned flags, size_t cd_nelmts, const unsigned cd_values[], size_t nbytes,
+                      size_t* buf_size, void** buf) {
+  return CheckDecoded(kId, flags,
+                      g_original[kIndex]->filter(flags, cd_nelmts, cd_values, nbytes, buf_size, buf));
+}
+
+void RegisterCheckedBuiltins() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    h5::SilenceErrors();
+    if (H5open() < 0) return;
+    const auto reg = reinterpret_cast<H5ZRegisterFn>(dlsym(RTLD_DEFAULT, "H5Z_register"));
+    const char* names[3] = {"H5Z_DEFLATE", "H5Z_SHUFFLE", "H5Z_FLETCHER32"};
+    const H5Z_filter_t ids[3] = {H5Z_FILTER_DEFLATE, H5Z_FILTER_SHUFFLE, H5Z_FILTER_FLETCHER32};
+    for (int i = 0; i < 3; ++i) {
+      g_original[i] = static_cast<const H5Z_class2_t*>(dlsym(RTLD_DEFAULT, names[i]));
+      if (!g_original[i] || g_original[i]->id != ids[i] || !g_original[i]->filter) return;
+    }
+    if (!reg) return;
+    static H5Z_class2_t wrapped[3] = {*g_original[0], *g_original[1], *g_original[2]};
+    wrapped[0].filter = CheckedBuiltin<0, H5Z_FILTER_DEFLATE>;
+    wrapped[1].filter = CheckedBuiltin<1, H5Z_FILTER_SHUFFLE>;
+    wrapped[2].filter = CheckedBuiltin<2, H5Z_FILTER_FLETCHER32>;
+    bool ok = true;
+    for (const H5Z_class2_t& c : wrapped) ok = reg(&c) >= 0 && ok;
+    g_check_active = ok;
+  });
+}
+
+constexpr size_t kMaxReadChunkBytes = size_t{1} << 30;
 
 }  // namespace
+
+namespace h5 {
+
+int Read(Id ds, Id mem_type, Id mem_space, Id file_space, void* buf) {
+  RegisterCheckedBuiltins();
+  RegisterLzfFilter();
+  ExpectedChunk expect;
+  Handle dcpl(H5Dget_create_plist(ds), H5Pclose);
+  if (!dcpl.valid()) return -1;
+  if (H5Pget_layout(dcpl.get()) == H5D_CHUNKED) {
+    Handle space(H5Dget_space(ds), H5Sclose);
+    Handle type(H5Dget_type(ds), H5Tclose);
+    const int rank = H5Sget_simple_extent_ndims(space.get());
+    if (rank <= 0 || rank > H5S_MAX_RANK || !type.valid()) return -1;
+    hsize_t chunk[H5S_MAX_RANK], dims[H5S_MAX_RANK], maxdims[H5S_MAX_RANK];
+    if (H5Pget_chunk(dcpl.get(), rank, chunk) != rank ||
+        H5Sget_simple_extent_dims(space.get(), dims, maxdims) != rank)
+      return -1;
+    size_t bytes = H5Tget_size(type.get());
+    for (int k = 0; k < rank; ++k) {
+      // HDF5 refuses to create a chunk larger than a fixed maximum dimension.
+      // nor a dataset larger than its maximum dimensions.
+      if (chunk[k] == 0 || (maxdims[k] != H5S_UNLIMITED && (chunk[k] > maxdims[k] || dims[k] > maxdims[k])))
+        return -1;
+      if (bytes > kMaxReadChunkBytes / chunk[k]) return -1;
+      bytes *= chunk[k];
+    }
+    if (bytes == 0 || bytes > kMaxReadChunkBytes) return -1;
+    if (H5Pget_nfilters(dcpl.get()) > 0) {
+      unsigned fl = 0, config = 0;
+      size_t nelmts = 0;
+      expect.head = H5Pget_filter2(dcpl.get(), 0, &fl, &nelmts, nullptr, 0, nullptr, &config);
+      expect.bytes = bytes;
+    }
+  }
+  const ExpectedChunk saved = t_expected;
+  t_expected = expect;
+  const herr_t r = H5Dread(ds, mem_type, mem_space, file_space, H5P_DEFAULT, buf);
+  t_expected = saved;
+  return r;
+}
+
+bool ChunkCheckActive() {
+  RegisterCheckedBuiltins();
+  return g_check_active;
+}
+
+}  // namespace h5
 
 bool RegisterLzfFilter() {
   static std::once_flag once;

@@ -11,6 +11,17 @@
 //    found by EnsureBloscPlugin (core/io/dsec.h).
 // CheckDatasetFilters names, for a filter HDF5 cannot load, its id, its name
 // and the Debian package that provides it.
+//
+// Decoded chunk sizes. libhdf5 1.10 copies a whole chunk (the product of the
+// chunk dims times the element size) out of what its filter pipeline decoded,
+// without checking that the pipeline produced that many bytes: a damaged file
+// whose chunk decodes short (found by fuzz_h5_depth) makes it read past a heap
+// buffer. Every evtrack read of a dataset goes through h5::Read, which refuses
+// chunk dims larger than the dataset's maximum dims (HDF5 itself never writes
+// those) or chunks over 1 GiB, and, while it runs, has the filter at the head
+// of the dataset's pipeline (deflate, shuffle, fletcher32: libhdf5's own
+// functions, wrapped; LZF: evtrack's) fail a chunk whose decoded size differs
+// from the chunk's size, so the read fails with a clear error instead.
 #include <cstdint>
 #include <string>
 
@@ -25,6 +36,14 @@ constexpr unsigned kH5FilterLzf = 32000;
 bool RegisterLzfFilter();
 // LZF + the Blosc plugin folder: everything evtrack can provide.
 void EnsureEventFilters();
+
+namespace h5 {
+// H5Dread with the decoded-chunk check above; < 0 on failure, as H5Dread.
+int Read(Id ds, Id mem_type, Id mem_space, Id file_space, void* buf);
+// True when the decoded-size check covers libhdf5's deflate, shuffle and
+// fletcher32 (it needs libhdf5's internal filter registration, see the .cc).
+bool ChunkCheckActive();
+}  // namespace h5
 
 // The Debian package (or "" if unknown) that provides HDF5 filter `id`.
 std::string H5FilterPackage(unsigned id);

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "core/io/h5_events.h"
+#include "core/io/h5_filters.h"
 #include "core/io/tum.h"
 #include "core/time.h"
 
@@ -35,7 +36,7 @@ Status ReadRows(hid_t ds, hsize_t r0, hsize_t n, const std::vector<uint64_t>& di
   hsize_t total = 1;
   for (hsize_t c : count) total *= c;
   h5::Handle mspace(H5Screate_simple(1, &total, nullptr), H5Sclose);
-  if (H5Dread(ds, H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, buf) < 0)
+  if (h5::Read(ds, H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), buf) < 0)
     return Status::Error(file + ": dataset '" + name + "': read failed at row " + std::to_string(r0) +
                          " (truncated or damaged file?)");
   return Status::Ok();

@@ -25,6 +25,7 @@
 #include "core/io/event_h5_datasets.h"
 #include "core/io/h5_depth.h"
 #include "core/io/h5_events.h"
+#include "core/io/h5_filters.h"
 #include "core/trajectory.h"
 
 namespace evtrack {
@@ -54,6 +55,49 @@ TEST(FuzzRegression, DepthWithAnAbsurdFloatSizeIsRefused) {
   const Status s = H5DepthReader::Open(p, &r);
   ASSERT_FALSE(s.ok());
   EXPECT_THAT(s.message(), HasSubstr(p + ": dataset 'depth' has a 16388-byte floating-point type"));
+}
+
+TEST(FuzzRegression, DepthChunksThatDecodeShortOrLieAboutTheirSizeAreRefused) {
+  // Damaged chunk dims or element size: libhdf5 1.10 copied a whole chunk out
+  // of a shorter decoded buffer (heap over-read; fuzz_h5_depth in a 5-s CI
+  // run). h5::Read refuses impossible chunk shapes and has the head filter
+  // of the pipeline fail a chunk that decodes to the wrong size.
+  ASSERT_TRUE(h5::ChunkCheckActive()) << "libhdf5's deflate/shuffle could not be wrapped";
+  for (const char* name : {"crash-hdf5-chunk-decodes-short", "crash-hdf5-chunk-larger-than-dataset",
+                           "crash-hdf5-huge-chunk-dim"}) {
+    const std::string p = Regression(std::string("h5_depth/") + name);
+    std::unique_ptr<H5DepthReader> r;
+    Status s = H5DepthReader::Open(p, &r);
+    if (s.ok()) {
+      std::vector<float> frame;
+      s = r->Read(0, &frame);
+    }
+    ASSERT_FALSE(s.ok()) << name;
+    EXPECT_THAT(s.message(), HasSubstr(p + ": ")) << name;
+  }
+}
+
+TEST(FuzzRegression, DepthFilesEvtrackWritesStillRead) {
+  // The same check on a well-formed file (shuffle + deflate, as the writer
+  // stores depth) must not refuse anything.
+  const std::string p = ::testing::TempDir() + "/evtrack_depth_check.h5";
+  {
+    H5DepthWriter w;
+    ASSERT_TRUE(w.Open(p, 5, 3).ok());
+    std::vector<float> f(15);
+    for (int k = 0; k < 3; ++k) {
+      for (int i = 0; i < 15; ++i) f[i] = 1.0f + 0.25f * i + k;
+      ASSERT_TRUE(w.Append((k + 1) * 1000, f.data()).ok());
+    }
+    ASSERT_TRUE(w.Close().ok());
+  }
+  std::unique_ptr<H5DepthReader> r;
+  ASSERT_TRUE(H5DepthReader::Open(p, &r).ok());
+  ASSERT_EQ(r->size(), 3u);
+  std::vector<float> f;
+  ASSERT_TRUE(r->Read(2, &f).ok());
+  ASSERT_EQ(f.size(), 15u);
+  EXPECT_FLOAT_EQ(f[14], 1.0f + 0.25f * 14 + 2);
 }
 
 TEST(FuzzRegression, DamagedLayoutMessagesAreErrorsNamingTheFile) {
