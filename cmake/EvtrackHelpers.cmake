@@ -41,5 +41,10 @@ function(evtrack_test)
   target_compile_options(${T_NAME} PRIVATE ${EVTRACK_WARNINGS})
   target_compile_definitions(${T_NAME} PRIVATE
       EVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" EVTRACK_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # Each build tree has its own temp folder for ::testing::TempDir(), so that
+  # two checkouts (or the Release and sanitizer builds) running their suites
+  # at the same time never share a file of a test.
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_tmp)
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+      ENVIRONMENT "TEST_TMPDIR=${CMAKE_BINARY_DIR}/test_tmp")
 endfunction()
