@@ -24,11 +24,21 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 Eigen::Matrix3d Hat(const Eigen::Vector3d& v);
 Eigen::Vector3d Vee(const Eigen::Matrix3d& m);
 
-// SO(3)
+// SO(3). The one implementation of exp / log / Jacobians in the program
+// (the pose manifolds of costs/pose_parameterization.h and every factor call
+// these). Left Jacobian: Exp(phi + d) = Exp(J_l(phi) d) Exp(phi) to first
+// order; right Jacobian: Exp(phi + d) = Exp(phi) Exp(J_r(phi) d),
+// J_r(phi) = J_l(-phi) = J_l(phi)^T.
 Eigen::Matrix3d ExpSO3(const Eigen::Vector3d& phi);
+// Unit quaternion of Exp(phi), continuous in phi (w >= 0 for |phi| <= pi).
+Eigen::Quaterniond ExpSO3Quaternion(const Eigen::Vector3d& phi);
 Eigen::Vector3d LogSO3(const Eigen::Matrix3d& R);  // |phi| in [0, pi]
+// Rotation vector of q (normalised first; the shortest rotation, |phi| <= pi).
+Eigen::Vector3d LogSO3(Eigen::Quaterniond q);
 Eigen::Matrix3d LeftJacobianSO3(const Eigen::Vector3d& phi);
 Eigen::Matrix3d LeftJacobianInvSO3(const Eigen::Vector3d& phi);
+Eigen::Matrix3d RightJacobianSO3(const Eigen::Vector3d& phi);
+Eigen::Matrix3d RightJacobianInvSO3(const Eigen::Vector3d& phi);
 
 // Cayley map and inverse (inverse is undefined at angle pi: returns large c).
 Eigen::Matrix3d CayleyToRotation(const Eigen::Vector3d& c);
@@ -67,6 +77,19 @@ class SE3 {
   Eigen::Quaterniond q_;
   Eigen::Vector3d t_;
 };
+
+// SE(3) Jacobians for xi = [rho; phi] (Barfoot, "State Estimation for
+// Robotics", 7.1.5, in this order): Exp(xi + d) = Exp(J_l(xi) d) Exp(xi) and
+// Exp(xi + d) = Exp(xi) Exp(J_r(xi) d) to first order; J_r(xi) = J_l(-xi).
+// J_l = [J_l(phi), Q(rho, phi); 0, J_l(phi)]. Log's derivatives follow:
+// Log(Exp(d) T) = Log(T) + J_l^-1(Log T) d, Log(T Exp(d)) = Log(T) + J_r^-1 d.
+Matrix6d LeftJacobianSE3(const Vector6d& xi);
+Matrix6d LeftJacobianInvSE3(const Vector6d& xi);
+Matrix6d RightJacobianSE3(const Vector6d& xi);
+Matrix6d RightJacobianInvSE3(const Vector6d& xi);
+// ad(xi) = [[phi]x, [rho]x; 0, [phi]x], the se(3) bracket [xi, xi'] =
+// ad(xi) xi'; J_l(xi) = sum_n ad(xi)^n / (n + 1)! and Ad(Exp(xi)) = exp(ad(xi)).
+Matrix6d AdjointAlgebraSE3(const Vector6d& xi);
 
 // Interpolation: slerp on rotation, linear on translation; alpha in [0, 1].
 SE3 Interpolate(const SE3& a, const SE3& b, double alpha);

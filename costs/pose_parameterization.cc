@@ -49,24 +49,6 @@ void ThreeParamLeftJacobian(const Eigen::Matrix3d& R, const Eigen::Matrix3d* dR,
 
 // ------------------------------------------------------------ se3 manifold
 
-// Quaternion (x,y,z,w) of Exp(phi), continuous in phi (w >= 0 for |phi| < pi).
-Eigen::Quaterniond QuaternionExp(const Eigen::Vector3d& phi) {
-  const double theta = phi.norm();
-  const double half = 0.5 * theta;
-  const double k = theta < 1e-8 ? 0.5 - theta * theta / 48.0 : std::sin(half) / theta;
-  return Eigen::Quaterniond(std::cos(half), k * phi.x(), k * phi.y(), k * phi.z());
-}
-
-// Rotation vector of a quaternion (normalised first, shortest rotation).
-Eigen::Vector3d QuaternionLog(Eigen::Quaterniond q) {
-  q.normalize();
-  if (q.w() < 0) q.coeffs() *= -1.0;
-  const Eigen::Vector3d v = q.vec();
-  const double s = v.norm();
-  if (s < 1e-10) return (2.0 / q.w()) * v;
-  return (2.0 * std::atan2(s, q.w()) / s) * v;
-}
-
 // Ambient [qx qy qz qw tx ty tz], tangent [rho; phi], Plus(x, d) = T * Exp(d).
 class Se3Manifold final : public ceres::Manifold {
  public:
@@ -78,7 +60,7 @@ class Se3Manifold final : public ceres::Manifold {
     const Eigen::Map<const Eigen::Vector3d> t(x + 4);
     const Eigen::Map<const Eigen::Vector3d> rho(delta);
     const Eigen::Map<const Eigen::Vector3d> phi(delta + 3);
-    const Eigen::Quaterniond qd = QuaternionExp(phi);
+    const Eigen::Quaterniond qd = ExpSO3Quaternion(phi);
     Eigen::Map<Eigen::Quaterniond>{x_plus_delta} = q * qd;
     Eigen::Map<Eigen::Vector3d>{x_plus_delta + 4} =
         t + q.normalized().toRotationMatrix() * (LeftJacobianSO3(phi) * rho);
@@ -99,7 +81,7 @@ class Se3Manifold final : public ceres::Manifold {
   bool Minus(const double* y, const double* x, double* y_minus_x) const override {
     const Eigen::Quaterniond qx = Eigen::Map<const Eigen::Quaterniond>(x).normalized();
     const Eigen::Quaterniond qy = Eigen::Map<const Eigen::Quaterniond>(y).normalized();
-    const Eigen::Vector3d phi = QuaternionLog(qx.conjugate() * qy);
+    const Eigen::Vector3d phi = LogSO3(qx.conjugate() * qy);
     const Eigen::Vector3d t_rel = qx.conjugate() * (Eigen::Map<const Eigen::Vector3d>(y + 4) -
                                                     Eigen::Map<const Eigen::Vector3d>(x + 4));
     Eigen::Map<Eigen::Vector3d>{y_minus_x} = LeftJacobianInvSO3(phi) * t_rel;

@@ -1,8 +1,9 @@
 #pragma once
 // Estimator: solves a frame's pose against the current map (a seam of
 // solvers/vo/odometry.h). Built-in: "per_frame" (today's Tracker: one
-// Ceres problem per frame, solvers/tracker.h). A windowed estimator keeps
-// its own window of recent frames.
+// Ceres problem per frame, solvers/tracker.h) and "sliding_window" (the last
+// K frames in one problem, solvers/window/sliding_window.h). A windowed
+// estimator keeps its own window of recent frames.
 //
 // The odometry has already predicted the pose, built the images, sampled
 // the points and chosen the representation (Frame::points_ref,

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 namespace evtrack {
 
@@ -110,4 +111,104 @@ TEST(Geometry, InterpolateHalfway) {
   EXPECT_LT((m.translation() - Eigen::Vector3d(1, 0, 0)).norm(), 1e-12);
 }
 
+}  // namespace evtrack
+
+namespace evtrack {
+namespace {
+
+// sum_n (sign ad)^n / (n + 1)!: the defining series of the SE(3) left
+// (sign +1) Jacobian.
+Matrix6d JacobianSeries(const Vector6d& xi) {
+  const Matrix6d ad = AdjointAlgebraSE3(xi);
+  Matrix6d sum = Matrix6d::Identity(), term = Matrix6d::Identity();
+  for (int n = 1; n < 40; ++n) {
+    term = term * ad / (n + 1);
+    sum += term;
+  }
+  return sum;
+}
+
+std::vector<Vector6d> TestTwists() {
+  std::vector<Vector6d> out;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  // Rotation angles across the series switch (1e-2) and up to 2.5 rad.
+  for (double angle : {0.0, 1e-9, 1e-5, 5e-3, 0.0099, 0.0101, 0.3, 1.2, 2.5}) {
+    Vector6d xi;
+    for (int k = 0; k < 6; ++k) xi[k] = u(rng);
+    if (xi.tail<3>().norm() > 0) xi.tail<3>() *= angle / xi.tail<3>().norm();
+    out.push_back(xi);
+  }
+  return out;
+}
+
+TEST(GeometrySE3, QuaternionExpLogMatchTheMatrixForms) {
+  for (const Vector6d& xi : TestTwists()) {
+    const Eigen::Vector3d phi = xi.tail<3>();
+    EXPECT_LT((ExpSO3Quaternion(phi).toRotationMatrix() - ExpSO3(phi)).norm(), 1e-14);
+    EXPECT_GE(ExpSO3Quaternion(phi).w(), 0.0);
+    EXPECT_LT((LogSO3(ExpSO3Quaternion(phi)) - phi).norm(), 1e-12) << phi.norm();
+    // The sign of q does not matter.
+    Eigen::Quaterniond neg = ExpSO3Quaternion(phi);
+    neg.coeffs() *= -1.0;
+    EXPECT_LT((LogSO3(neg) - phi).norm(), 1e-12);
+  }
+}
+
+TEST(GeometrySE3, SO3JacobiansAreTransposesAndInverses) {
+  for (const Vector6d& xi : TestTwists()) {
+    const Eigen::Vector3d phi = xi.tail<3>();
+    EXPECT_LT((RightJacobianSO3(phi) - LeftJacobianSO3(phi).transpose()).norm(), 1e-14);
+    EXPECT_LT((RightJacobianSO3(phi) * RightJacobianInvSO3(phi) - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+    EXPECT_LT((LeftJacobianSO3(phi) * LeftJacobianInvSO3(phi) - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  }
+}
+
+TEST(GeometrySE3, LeftJacobianMatchesItsSeriesAndInverse) {
+  for (const Vector6d& xi : TestTwists()) {
+    const Matrix6d J = LeftJacobianSE3(xi);
+    EXPECT_LT((J - JacobianSeries(xi)).norm(), 1e-12) << xi.transpose();
+    EXPECT_LT((RightJacobianSE3(xi) - JacobianSeries(-xi)).norm(), 1e-12);
+    EXPECT_LT((J * LeftJacobianInvSE3(xi) - Matrix6d::Identity()).norm(), 1e-11);
+    EXPECT_LT((RightJacobianSE3(xi) * RightJacobianInvSE3(xi) - Matrix6d::Identity()).norm(), 1e-11);
+    // J_l = Ad(Exp(xi)) J_r.
+    EXPECT_LT((J - SE3::Exp(xi).Adjoint() * RightJacobianSE3(xi)).norm(), 1e-11);
+  }
+}
+
+// Exp(xi + d) against Exp(J_l d) Exp(xi) and Exp(xi) Exp(J_r d), and Log's
+// derivatives, by central differences.
+TEST(GeometrySE3, JacobiansAgainstCentralDifferences) {
+  const double h = 1e-6;
+  for (const Vector6d& xi : TestTwists()) {
+    const SE3 T = SE3::Exp(xi);
+    Matrix6d dl, dr, dlog_l, dlog_r;
+    for (int k = 0; k < 6; ++k) {
+      const Vector6d e = h * Vector6d::Unit(k);
+      // Left: Log(Exp(xi + e) Exp(xi)^-1) / h.
+      dl.col(k) = ((SE3::Exp(xi + e) * T.inverse()).Log() - (SE3::Exp(xi - e) * T.inverse()).Log()) / (2 * h);
+      dr.col(k) = ((T.inverse() * SE3::Exp(xi + e)).Log() - (T.inverse() * SE3::Exp(xi - e)).Log()) / (2 * h);
+      dlog_l.col(k) = ((SE3::Exp(e) * T).Log() - (SE3::Exp(-e) * T).Log()) / (2 * h);
+      dlog_r.col(k) = ((T * SE3::Exp(e)).Log() - (T * SE3::Exp(-e)).Log()) / (2 * h);
+    }
+    EXPECT_LT((dl - LeftJacobianSE3(xi)).norm(), 1e-8) << xi.transpose();
+    EXPECT_LT((dr - RightJacobianSE3(xi)).norm(), 1e-8) << xi.transpose();
+    EXPECT_LT((dlog_l - LeftJacobianInvSE3(xi)).norm(), 1e-8) << xi.transpose();
+    EXPECT_LT((dlog_r - RightJacobianInvSE3(xi)).norm(), 1e-8) << xi.transpose();
+  }
+}
+
+TEST(GeometrySE3, AdjointIsTheExponentialOfTheAlgebraAdjoint) {
+  for (const Vector6d& xi : TestTwists()) {
+    const Matrix6d ad = AdjointAlgebraSE3(xi);
+    Matrix6d E = Matrix6d::Identity(), term = Matrix6d::Identity();
+    for (int n = 1; n < 40; ++n) {
+      term = term * ad / n;
+      E += term;
+    }
+    EXPECT_LT((SE3::Exp(xi).Adjoint() - E).norm(), 1e-11) << xi.transpose();
+  }
+}
+
+}  // namespace
 }  // namespace evtrack

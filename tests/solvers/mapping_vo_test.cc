@@ -133,7 +133,7 @@ TEST(StereoVo, EveryTrackerConfigRunsMapStereoUnchanged) {
     std::printf("  ATE %.2f cm\n", 100 * e.ate_rmse_m);
     EXPECT_LT(e.ate_rmse_m, 0.08);
   }
-  EXPECT_EQ(configs, 6);
+  EXPECT_EQ(configs, 8);  // six per-frame variants, ts_window, tsem4000_window
 }
 
 TEST(StereoVo, BadMapperKeysAndMonocularInputsAreRefusedByName) {

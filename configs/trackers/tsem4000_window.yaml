@@ -1,0 +1,72 @@
+# Tracker variant 'tsem4000_window' (= tsem4000.yaml, solved in a sliding window of 5 frames with a constant-velocity prior).
+# Every key but name and estimator equals tsem4000.yaml's (tests/solvers/window_config_test.cc). Every key is listed; see solvers/tracker_config.h.
+name: tsem4000_window
+policy:
+  name: tsem              # ts | em | tsem
+  lambda_mode: esvo     # lambda reported (and thresholded) in ESVO's units | canonical | esvo_literal
+  resample_on_switch: false  # true: a new point sample for the EM frame (the original's TSEM)
+  lambda_threshold: 31  # TS unless lambda_esvo < 31, then EM (paper)
+representations:
+  ts:
+    decay_s: 0.03       # paper / ESVO: 30 ms
+    blur_kernel: 5      # 5x5 Gaussian on the negative image
+    blur_sigma: 0.0     # from the kernel size (binomial 1 4 6 4 1)
+    polarity: both
+    median_filter: 0
+    quantize_8bit: false  # true: the original's 8-bit images
+  em:
+    num_events: 4000      # N latest left events
+    blur_kernel: 5
+    blur_sigma: 0.0
+    polarity: both
+    stamp: frame        # pose stamped at the frame time
+    trigger: rate       # built at the tracking rate
+tracker:
+  solver: ceres               # ceres (the reference) | lean (the same LM on the 6x6 normal equations: fast)
+                              # | esvo_batched (ESVO's scheme: one step per batch); solvers/lean_solver.h
+  esvo_batch_size: 300        # points per step of esvo_batched (ESVO: 300)
+  parameterization: cayley    # se3 | so3xr3 | euler | cayley (ESVO's)
+  loss: huber                 # none | huber | cauchy | tukey | softl1 | arctan
+  loss_scale: 50.0            # intensity units (ESVO: Huber 50)
+  max_points: 2000            # M
+  max_iterations: 10          # K
+  points_per_block: 50
+  autodiff: false
+  linear_solver: dense_normal_cholesky   # | dense_qr
+  function_tolerance: 1.0e-3
+  parameter_tolerance: 1.0e-6
+  initial_trust_region_radius: 1.0e4
+  min_valid_points: 100
+  min_inlier_fraction: 0.05
+  inlier_residual: 200.0
+  max_jump_m: 0.1
+  max_jump_deg: 10.0
+  motion_model: constant_velocity   # none (last pose, as ESVO) | constant_velocity
+  loss_weighting: ceres       # ceres | residual_only (the original; esvo_batched only)
+  sampling: bicubic           # bicubic | bilinear_sobel (the original; esvo_batched only)
+  point_pool: visible         # visible | whole_map (the original)
+  reject: evtrack             # evtrack (jump, inliers) | never (the original)
+degeneracy:
+  esvo_batch_size: 300
+estimator:
+  name: sliding_window    # solvers/window/sliding_window.h: the last `window` frames in one problem
+  window: 5               # frames per solve
+  marginalization: schur  # schur (the leaving frame into a linear prior) | fixed (kept as constants)
+  motion_prior_weight: 1.0  # scales the constant-velocity prior's information (0 = off)
+  sigma_acc_trans: 1.0    # white-noise acceleration, m/s^2/sqrt(Hz) (chosen on simu_office_6dof 0-1 s)
+  sigma_acc_rot: 1.0      # rad/s^2/sqrt(Hz)
+  pose_prior_sigma_m: 0.0   # prior on each frame at its prediction (0 = off)
+  pose_prior_sigma_deg: 0.0
+  image_noise: 50.0       # alignment residual sigma (intensity units): priors' information x image_noise^2
+pipeline:
+  tracking_rate_hz: 100
+  map: auto             # auto (gt if the input has ground-truth depth, else stereo) | gt | stereo
+  reinit: auto          # after a loss: auto (gt with --map gt, else map) | gt | map
+gt_map:
+  event_window_s: 0.02
+  rate_hz: 20
+  min_points: 500
+  min_depth_m: 0.05
+  max_depth_m: 1000.0
+  max_depth_offset_s: 0.03
+  min_events_per_pixel: 1
