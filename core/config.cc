@@ -143,6 +143,8 @@ YamlReader YamlReader::Child(const std::string& key) {
 void YamlReader::Finish() const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
+    // A YAML complex key ("? [a, b]: ...") is no key of ours (it has no string form).
+    if (!kv.first.IsScalar()) Fail("?", "a map key must be a plain name, got " + Describe(kv.first));
     const std::string k = kv.first.as<std::string>();
     if (!used_.count(k)) Fail(k, "is not a known key");
   }
