@@ -25,6 +25,13 @@ void Validate(const EventMapOptions& o, std::string* key, std::string* why) {
   } else if (o.trigger != "rate" && o.trigger != "every_n") {
     *key = "trigger";
     *why = "must be rate or every_n, got '" + o.trigger + "'";
+  } else if (LagCompensation l; !ParseLagCompensation(o.lag_compensation, &l)) {
+    *key = "lag_compensation";
+    *why = "must be none, predict, warp or warp_point; got '" + o.lag_compensation + "'";
+  } else if (l != LagCompensation::kNone && o.stamp != "frame") {
+    *key = "lag_compensation";
+    *why = "'" + o.lag_compensation +
+           "' keeps the pose at the frame time and needs stamp: frame (stamp: window_middle re-stamps it)";
   }
 }
 
@@ -53,6 +60,7 @@ EventMap::EventMap(const StereoRig& rig, CameraSide side, const EventMapOptions&
   CHECK(options_.Check(&why)) << why;
   CHECK(ParsePolarityMode(options_.polarity, &polarity_));
   stamp_middle_ = options_.stamp == "window_middle";
+  CHECK(ParseLagCompensation(options_.lag_compensation, &lag_compensation_));
   ring_idx_.resize(options_.num_events);
   ring_t_.resize(options_.num_events);
   positive_.resize(static_cast<size_t>(rect_.width()) * rect_.height());
@@ -84,7 +92,7 @@ void EventMap::AddEvents(const EventView& events) {
   }
 }
 
-int64_t EventMap::Positive(int64_t t_ns, float* out) const {
+int64_t EventMap::Positive(int64_t t_ns, float* out, int64_t* t_middle_ns) const {
   std::fill(out, out + positive_.size(), 0.f);
   const size_t cap = ring_idx_.size();
   // Walk from the newest entry back; skip entries after t_ns (fed early).
@@ -99,8 +107,9 @@ int64_t EventMap::Positive(int64_t t_ns, float* out) const {
     any = true;
     out[ring_idx_[j]] = 255.f;
   }
-  if (!stamp_middle_ || !any) return t_ns;
-  return t_oldest + (t_newest - t_oldest) / 2;
+  const int64_t middle = any ? t_oldest + (t_newest - t_oldest) / 2 : t_ns;
+  if (t_middle_ns != nullptr) *t_middle_ns = middle;
+  return stamp_middle_ ? middle : t_ns;
 }
 
 std::vector<float> EventMap::BuildPositive(int64_t t_ns) {
@@ -116,8 +125,12 @@ std::shared_ptr<const TrackingImage> EventMap::BuildPositiveImage(int64_t t_ns) 
                                                rect_.valid_mask(), stamp, ImageKind::kPositive);
 }
 
+double EventMap::ExpectedLagS(double) const { return last_lag_s_; }
+
 std::shared_ptr<const TrackingImage> EventMap::Build(int64_t t_ns) {
-  const int64_t stamp = Positive(t_ns, positive_.data());
+  int64_t middle = t_ns;
+  const int64_t stamp = Positive(t_ns, positive_.data(), &middle);
+  last_lag_s_ = 1e-9 * static_cast<double>(t_ns - middle);
   since_build_ = 0;
   std::vector<float> values(positive_.size());
   blur_.BlurNegative(positive_.data(), values.data());

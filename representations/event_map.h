@@ -35,6 +35,9 @@ struct EventMapOptions {
   std::string polarity = "both";  // both | on | off
   std::string stamp = "frame";    // frame | window_middle
   std::string trigger = "rate";   // rate | every_n (see above)
+  // none | predict | warp | warp_point (representations/lag_model.h), the
+  // lag being t - the window's middle; needs stamp: frame.
+  std::string lag_compensation = "none";
 
   template <class Self, class V>
   static void Fields(Self& s, V&& v) {
@@ -44,6 +47,7 @@ struct EventMapOptions {
     v("polarity", s.polarity);
     v("stamp", s.stamp);
     v("trigger", s.trigger);
+    v("lag_compensation", s.lag_compensation);
   }
 
   void Read(YamlReader& r);  // throws Error naming file and key; calls r.Finish()
@@ -65,6 +69,9 @@ class EventMap : public Representation {
   uint64_t trigger_every_n_events() const override {
     return options_.trigger == "every_n" ? static_cast<uint64_t>(options_.num_events) : 0;
   }
+  // Build time - window middle of the last Build (the same for any speed).
+  double ExpectedLagS(double normal_speed_px_s) const override;
+  LagCompensation lag_compensation() const override { return lag_compensation_; }
   uint64_t events_added() const override { return events_added_; }
   int width() const override { return rect_.width(); }
   int height() const override { return rect_.height(); }
@@ -78,12 +85,15 @@ class EventMap : public Representation {
   void Reset();
 
  private:
-  // Fills out (zeroed first) with the window at t_ns; returns the stamp.
-  int64_t Positive(int64_t t_ns, float* out) const;
+  // Fills out (zeroed first) with the window at t_ns; returns the stamp;
+  // *t_middle_ns (may be null): the window's middle (t_ns if empty).
+  int64_t Positive(int64_t t_ns, float* out, int64_t* t_middle_ns = nullptr) const;
 
   EventMapOptions options_;
   PolarityMode polarity_ = PolarityMode::kBoth;
   bool stamp_middle_ = false;
+  LagCompensation lag_compensation_ = LagCompensation::kNone;
+  double last_lag_s_ = 0;  // of the last Build
   EventRectifier rect_;
   GaussianBlurNegative blur_;
   std::vector<int32_t> ring_idx_;

@@ -9,6 +9,21 @@
 
 namespace evtrack {
 
+bool ParseLagCompensation(const std::string& name, LagCompensation* out) {
+  if (name == "none") {
+    *out = LagCompensation::kNone;
+  } else if (name == "predict") {
+    *out = LagCompensation::kPredict;
+  } else if (name == "warp") {
+    *out = LagCompensation::kWarp;
+  } else if (name == "warp_point") {
+    *out = LagCompensation::kWarpPoint;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 namespace {
 
 // phi(a) / Phi(a), stable for very negative a (Phi = erfc(-a / sqrt2) / 2).

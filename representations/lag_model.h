@@ -22,7 +22,23 @@
 // pixels are set to 255 whatever their age, so the blurred band is symmetric
 // and its centre lags the newest edge by W / 2 (EventMap's window middle).
 
+#include <string>
+
 namespace evtrack {
+
+// How the tracker removes a representation's lag (option
+// representations.{ts,em}.lag_compensation; solvers/vo/lag_compensation.h):
+//   none        align the map with the image as it is (the pose lags);
+//   predict     solve as with none, then predict the pose from the image's
+//               effective time t - lag (lag: the median over the frame's
+//               points) to the frame time t with the tracked velocity; the
+//               tracker's own loop (prediction, history) keeps the solved
+//               poses, so the compensation feeds nothing back;
+//   warp        move the map points by the camera's motion over that median
+//               lag before the solve (the pose solved is the camera at t);
+//   warp_point  the same with each point's own lag.
+enum class LagCompensation { kNone, kPredict, kWarp, kWarpPoint };
+bool ParseLagCompensation(const std::string& name, LagCompensation* out);
 
 // The root a of phi(a) / Phi(a) = r for r > 0 (phi, Phi: the standard normal
 // density and distribution). Monotone decreasing in r.

@@ -32,6 +32,7 @@
 #include "core/camera.h"
 #include "core/config.h"
 #include "core/events.h"
+#include "representations/lag_model.h"
 #include "representations/tracking_image.h"
 
 namespace evtrack {
@@ -65,6 +66,15 @@ class Representation {
   // `trigger: every_n`; the odometry then ticks on events, not on the rate
   // grid); 0 = at the fixed tracking rate.
   virtual uint64_t trigger_every_n_events() const { return 0; }
+  // The lag [s] of the last image Build returned behind the camera at its
+  // build time, for an edge moving at normal speed normal_speed_px_s
+  // (representations/lag_model.h); 0 by default (no lag known).
+  virtual double ExpectedLagS(double normal_speed_px_s) const {
+    (void)normal_speed_px_s;
+    return 0.0;
+  }
+  // How the tracker compensates that lag (option lag_compensation).
+  virtual LagCompensation lag_compensation() const { return LagCompensation::kNone; }
   // Events passed to AddEvents so far (all of them, used or not).
   virtual uint64_t events_added() const = 0;
   // Rectified image size (the size of every image Build returns).

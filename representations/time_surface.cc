@@ -74,6 +74,9 @@ void Validate(const TimeSurfaceOptions& o, std::string* key, std::string* why) {
   } else if (o.median_filter != 0 && o.median_filter != 3 && o.median_filter != 5) {
     *key = "median_filter";
     *why = "must be 0 (off), 3 or 5, got " + std::to_string(o.median_filter);
+  } else if (LagCompensation l; !ParseLagCompensation(o.lag_compensation, &l)) {
+    *key = "lag_compensation";
+    *why = "must be none, predict, warp or warp_point; got '" + o.lag_compensation + "'";
   }
 }
 
@@ -103,8 +106,14 @@ TimeSurface::TimeSurface(const StereoRig& rig, CameraSide side, const TimeSurfac
   std::string why;
   CHECK(options_.Check(&why)) << why;
   CHECK(ParsePolarityMode(options_.polarity, &polarity_));
+  CHECK(ParseLagCompensation(options_.lag_compensation, &lag_compensation_));
+  blur_sigma_px_ = BlurKernelSigmaPx(options_.blur_kernel, options_.blur_sigma);
   t_last_rel_.assign(static_cast<size_t>(rect_.width()) * rect_.height(), -kInf);
   positive_.resize(t_last_rel_.size());
+}
+
+double TimeSurface::ExpectedLagS(double normal_speed_px_s) const {
+  return TimeSurfaceLagS(normal_speed_px_s, options_.decay_s, blur_sigma_px_);
 }
 
 std::unique_ptr<Representation> TimeSurface::Create(YamlReader* options, const StereoRig& rig,

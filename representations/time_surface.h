@@ -40,6 +40,10 @@ struct TimeSurfaceOptions {
   // 0..255 before the median filter (cv::Mat::convertTo CV_8U), and the
   // blurred image rounded again before the negative (GaussianBlur on mono8).
   bool quantize_8bit = false;
+  // none | predict | warp | warp_point: how the tracker removes the ridge's
+  // lag behind the edges (representations/lag_model.h,
+  // solvers/vo/lag_compensation.h).
+  std::string lag_compensation = "none";
 
   template <class Self, class V>
   static void Fields(Self& s, V&& v) {
@@ -49,6 +53,7 @@ struct TimeSurfaceOptions {
     v("polarity", s.polarity);
     v("median_filter", s.median_filter);
     v("quantize_8bit", s.quantize_8bit);
+    v("lag_compensation", s.lag_compensation);
   }
 
   // Reads the keys above from `r` and calls r.Finish(); throws Error naming
@@ -72,6 +77,9 @@ class TimeSurface : public Representation {
   std::shared_ptr<const TrackingImage> Build(int64_t t_ns) override;
   std::vector<float> BuildPositive(int64_t t_ns) override;
   std::shared_ptr<const TrackingImage> BuildPositiveImage(int64_t t_ns) override;
+  // TimeSurfaceLagS at the options' decay and blur.
+  double ExpectedLagS(double normal_speed_px_s) const override;
+  LagCompensation lag_compensation() const override { return lag_compensation_; }
   uint64_t events_added() const override { return events_added_; }
   int width() const override { return rect_.width(); }
   int height() const override { return rect_.height(); }
@@ -91,6 +99,8 @@ class TimeSurface : public Representation {
 
   TimeSurfaceOptions options_;
   PolarityMode polarity_ = PolarityMode::kBoth;
+  LagCompensation lag_compensation_ = LagCompensation::kNone;
+  double blur_sigma_px_ = 0;  // of the blur kernel (BlurKernelSigmaPx)
   EventRectifier rect_;
   // Per-pixel latest event time, stored as (t - t_origin_ns_) in double ns:
   // exact for |t - t_origin| < 2^53 ns (104 days), and unlike int64 it

@@ -8,6 +8,7 @@
 #include "core/random.h"
 #include "core/time.h"
 #include "solvers/point_selection.h"
+#include "solvers/vo/lag_compensation.h"
 
 namespace evtrack {
 
@@ -49,6 +50,12 @@ Odometry::Odometry(const Sequence& seq, const TrackerConfig& config, const Odome
     ts_right_ = CreateRepresentation("ts", &r, rig_, CameraSide::kRight);
   }
   motion_ = CreateMotionModel(config_.tracker.motion_model);
+  for (const Representation* r : {ts_.get(), em_.get()})
+    if (r && r->lag_compensation() != LagCompensation::kNone && motion_->name() == "none")
+      throw Error(config_.file + ": " +
+                  KeyError("representations." + r->name() + ".lag_compensation",
+                           "needs a motion model that predicts motion (tracker.motion_model: "
+                           "constant_velocity), not 'none'"));
   if (config_.tracker.solver == TrackerSolverName(TrackerSolver::kLean))
     linearizer_ = std::make_unique<Tracker>(config_.tracker);
   {
@@ -251,6 +258,15 @@ Status Odometry::Tick(int64_t t, const Frame** frame_out) {
   SelectMapPoints(map_, f.T_world_cam_init, rig_.rectified, *f.ts, config_.tracker.max_points,
                   MixSeed(options_.seed, static_cast<uint64_t>(k_)), &f.points_ref, &f.T_cur_ref_init,
                   whole_map);
+  // Lag compensation (solvers/vo/lag_compensation.h): the camera's motion
+  // per second, the secant over the tracked poses of the history.
+  const Vector6d xi_per_s = LagTwistFromHistory(history_);
+  const bool em_compensates = em_ && em_->lag_compensation() != LagCompensation::kNone;
+  if (em_compensates || ts_->lag_compensation() != LagCompensation::kNone)
+    points_uncompensated_ = f.points_ref;
+  LagCompensation lag_mode = ts_->lag_compensation();
+  LagCompensationResult lag =
+      CompensateLag(lag_mode, *ts_, *f.ts, rig_.rectified, f.T_cur_ref_init, xi_per_s, &f.points_ref);
   double select_ms = timer.ElapsedMs();
   timer.Restart();
   DegeneracyResult deg;
@@ -296,12 +312,21 @@ Status Odometry::Tick(int64_t t, const Frame** frame_out) {
     timer.Restart();
     f.em = em_->Build(t);
     rec.em_build_ms = timer.ElapsedMs();
-    if (policy_->resample_on_switch() && policy_->MayUse(RepresentationKind::kTs)) {
+    const bool resample = policy_->resample_on_switch() && policy_->MayUse(RepresentationKind::kTs);
+    if (resample) {
       // A new sample for the EM problem (its own seed stream), as the original's TSEM.
       timer.Restart();
       SelectMapPoints(map_, f.T_world_cam_init, rig_.rectified, *f.em, config_.tracker.max_points,
                       MixSeed(MixSeed(options_.seed, static_cast<uint64_t>(k_)), 0x454d),  // "EM"
                       &f.points_ref, &f.T_cur_ref_init, whole_map);
+      select_ms += timer.ElapsedMs();
+    }
+    if (ts_->lag_compensation() != LagCompensation::kNone || em_compensates) {
+      // The EM's own lag (the TS's compensation does not apply to it).
+      timer.Restart();
+      if (!resample) f.points_ref = points_uncompensated_;
+      lag_mode = em_->lag_compensation();
+      lag = CompensateLag(lag_mode, *em_, *f.em, rig_.rectified, f.T_cur_ref_init, xi_per_s, &f.points_ref);
       select_ms += timer.ElapsedMs();
     }
   }
@@ -321,12 +346,18 @@ Status Odometry::Tick(int64_t t, const Frame** frame_out) {
   }
   sum_frame_ += rec.ts_build_ms + rec.em_build_ms + rec.degeneracy_ms + rec.solve_ms;
 
+  // lag_compensation predict: the solved pose is the camera at t - lag; the
+  // output is predicted to t, the loop (history, next prediction) keeps it.
+  SE3 T_world_cam_out = f.T_world_cam;
+  if (f.tracked && lag_mode == LagCompensation::kPredict && lag.points_moved > 0)
+    T_world_cam_out = f.T_world_cam * SE3::Exp(lag.lag_median_s * xi_per_s);
   if (f.tracked) {
     T_world_cam_ = f.T_world_cam;
     history_.Push(t, T_world_cam_);
     const int64_t stamp = f.image()->t_ns();
-    result_.trajectory.Append(stamp, T_world_cam_ * T_rect_raw_);
-    if (tracked_rect_.empty() || stamp > tracked_rect_.t_end_ns()) tracked_rect_.Append(stamp, T_world_cam_);
+    result_.trajectory.Append(stamp, T_world_cam_out * T_rect_raw_);
+    if (tracked_rect_.empty() || stamp > tracked_rect_.t_end_ns())
+      tracked_rect_.Append(stamp, T_world_cam_out);
   } else {
     ++result_.lost_frames;
     waiting_ = true;
@@ -334,7 +365,7 @@ Status Odometry::Tick(int64_t t, const Frame** frame_out) {
     f.T_world_cam = T_world_cam_;  // the held pose
     VLOG(1) << "frame at " << FormatSec9(t - seq_.t_begin_ns()) << " s lost: " << rec.lost_reason;
   }
-  rec.T_world_cam = f.T_world_cam * T_rect_raw_;
+  rec.T_world_cam = (f.tracked ? T_world_cam_out : f.T_world_cam) * T_rect_raw_;
   rec.stamp_ns = f.image()->t_ns();
   result_.frames.push_back(rec);
   if (frame_out) *frame_out = &f;

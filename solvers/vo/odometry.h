@@ -123,6 +123,7 @@ class Odometry {
   std::unique_ptr<Representation> ts_, em_, ts_right_;
   std::unique_ptr<MapSource> map_source_;
   std::unique_ptr<MotionModel> motion_;
+  std::vector<Eigen::Vector3d> points_uncompensated_;  // the frame's sample before lag compensation
   std::unique_ptr<Estimator> estimator_;
   DegeneracyAnalyzer analyzer_;
   std::unique_ptr<Tracker> linearizer_;  // tracker.solver lean: first linearisation + lambda in one pass

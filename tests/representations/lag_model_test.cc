@@ -145,5 +145,35 @@ TEST(LagModel, EventMapCentreLagsByHalfItsWindow) {
   EXPECT_EQ(img->at(300, kH / 2), img->at(320, kH / 2));
 }
 
+TEST(LagModel, RepresentationsReportTheirLagAndCheckTheOption) {
+  const StereoRig rig = test::SmallRig(kW, kH);
+  TimeSurfaceOptions to;
+  to.decay_s = 0.02;
+  to.lag_compensation = "predict";
+  const TimeSurface ts(rig, CameraSide::kLeft, to);
+  EXPECT_EQ(ts.lag_compensation(), LagCompensation::kPredict);
+  EXPECT_DOUBLE_EQ(ts.ExpectedLagS(150.0), TimeSurfaceLagS(150.0, 0.02, 1.0));
+  EventMapOptions eo;
+  eo.num_events = 3 * kH;
+  eo.lag_compensation = "warp_point";
+  EventMap em(rig, CameraSide::kLeft, eo);
+  EXPECT_EQ(em.lag_compensation(), LagCompensation::kWarpPoint);
+  em.AddEvents(MovingEdge(100.0, 331).All());      // the last 3 columns: 3.28 .. 3.30 s
+  em.Build(3'300'000'000LL + 5'000'000LL);         // 5 ms after the newest event
+  EXPECT_NEAR(em.ExpectedLagS(0.0), 0.015, 1e-9);  // to the window's middle, 3.29 s
+  EXPECT_NEAR(em.ExpectedLagS(500.0), 0.015, 1e-9);
+  // Errors name the key.
+  std::string why;
+  to.lag_compensation = "sideways";
+  EXPECT_FALSE(to.Check(&why));
+  EXPECT_NE(why.find("lag_compensation"), std::string::npos) << why;
+  eo.lag_compensation = "predict";
+  eo.stamp = "window_middle";
+  EXPECT_FALSE(eo.Check(&why));
+  EXPECT_NE(why.find("em.lag_compensation"), std::string::npos) << why;
+  EXPECT_NE(why.find("stamp: frame"), std::string::npos) << why;
+  EXPECT_EQ(TimeSurfaceOptions().lag_compensation, "none");
+}
+
 }  // namespace
 }  // namespace evtrack

@@ -1,0 +1,64 @@
+#pragma once
+// Lag compensation: the tracking images show the scene some time before
+// they are built (the TS's blurred ridge trails a moving edge, the EM's band
+// is centred on its window's middle; representations/lag_model.h), so the
+// pose aligning the map with them as they are is the camera in the past.
+// The options (LagCompensation, representations.{ts,em}.lag_compensation)
+// keep the poses on the tracking grid and set no constant by hand:
+//
+//   X = T_cur_ref p_ref                 the point in the predicted camera at t
+//   xi = [rho; phi]                     body twist per second, the camera at
+//                                       t - d being T_world_cam(t) Exp(-d xi)
+//   X' = X + d (phi x X + rho)          the point in the camera at t - d
+//                                       (first order: d |phi| << 1)
+// d per point: the representation's ExpectedLagS at the point's image speed
+// along the edge normal (the gradient of the tracking image at its predicted
+// projection; the whole image speed where the gradient vanishes).
+//   warp_point  p_ref' = T_ref_cur X' with each point's d;
+//   warp        the same with the median d of the frame's points;
+//   predict     nothing moves; the odometry solves as without compensation
+//               and reports T_world_cam(t) = T_solved Exp(d_median xi).
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/geometry.h"
+#include "representations/lag_model.h"
+#include "representations/representation.h"
+#include "representations/tracking_image.h"
+#include "solvers/vo/motion_model.h"
+
+namespace evtrack {
+
+struct LagCompensationResult {
+  int points_moved = 0;     // points given a lag (moved by warp / warp_point)
+  double lag_median_s = 0;  // their median lag
+};
+
+// The body twist per second from the camera at t (T_world_cam_t) and at
+// t - h (T_world_cam_earlier): the secant, T_earlier = T_t Exp(-h xi).
+Vector6d LagTwistPerSecond(const SE3& T_world_cam_t, const SE3& T_world_cam_earlier, double h_s);
+
+// The secant twist between the newest and the oldest tracked pose of the
+// history (up to PoseHistory::kCapacity frames: 70 ms at 100 Hz); zero with
+// fewer than two (after a restart). Not from the prediction at t and not one
+// tick apart: the compensated poses feed this velocity back, and with a
+// baseline b the loop gain is lag / b; one tick (b = 10 ms) and the
+// prediction made it oscillate (measured); b = 70 ms keeps it stable for
+// lags up to ~35 ms (e_k = g (e_{k-1} - e_{k-8}), g = lag / b).
+// Below kLagTwistMinBaselineNs of history (the first frames after a restart)
+// it is zero: no compensation until the loop gain is small.
+constexpr int64_t kLagTwistMinBaselineNs = 50'000'000;  // 50 ms
+Vector6d LagTwistFromHistory(const PoseHistory& history);
+
+// The lags of *points_ref (reference frame of T_cur_ref) and, for warp /
+// warp_point, the points moved by them.
+// `image` is the representation's last built image (the normal direction);
+// `representation` gives ExpectedLagS. Points behind the camera or
+// projecting outside the image are left as they are.
+LagCompensationResult CompensateLag(LagCompensation mode, const Representation& representation,
+                                    const TrackingImage& image, const PinholeCamera& cam,
+                                    const SE3& T_cur_ref, const Vector6d& xi_per_s,
+                                    std::vector<Eigen::Vector3d>* points_ref);
+
+}  // namespace evtrack

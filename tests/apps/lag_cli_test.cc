@@ -1,0 +1,98 @@
+// Lag compensation end to end (3 s: over 1 s the planar motion is nearly a
+// straight line, where a time shift is a translation the alignment absorbs):
+// `evtrack track` with
+// representations.ts.lag_compensation none / predict on a built-in sequence,
+// judged by `evtrack eval --fit-time-offset`; and the config errors.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+namespace evtrack {
+namespace {
+
+struct LagCliResult {
+  int code = -1;
+  std::string out;
+};
+
+LagCliResult RunLagCli(const std::string& args) {
+  LagCliResult r;
+  FILE* p = popen((std::string(EVTRACK_BIN) + " " + args + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof(buf), p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string LagDir() {
+  const std::string d = ::testing::TempDir() + "/evtrack_lag_cli_" + std::to_string(getpid());
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+// configs/trackers/ts.yaml with the TS's lag_compensation set to `mode` (and
+// the motion model replaced if given).
+std::string TsConfig(const std::string& mode, const std::string& motion_model = "") {
+  std::ifstream f(std::string(EVTRACK_SOURCE_DIR) + "/configs/trackers/ts.yaml");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  std::string text = std::regex_replace(ss.str(), std::regex("\n    lag_compensation:[^\n]*"), "");
+  text = std::regex_replace(text, std::regex("\n(    median_filter:[^\n]*)"),
+                            "\n$1\n    lag_compensation: " + mode, std::regex_constants::format_first_only);
+  if (!motion_model.empty())
+    text = std::regex_replace(text, std::regex("motion_model: [a-z_]+"), "motion_model: " + motion_model);
+  const std::string path = LagDir() + "/ts_" + mode + motion_model + ".yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(LagCli, PredictRemovesMostOfTheFittedLagOfTheTsTracker) {
+  const std::string dir = LagDir();
+  const std::string sim = dir + "/seq";
+  LagCliResult r = RunLagCli("simulate --sequence simu_office_planar --duration 3 --out " + sim);
+  ASSERT_EQ(r.code, 0) << r.out;
+  double lag[2] = {0, 0}, ate[2] = {0, 0};
+  const char* modes[2] = {"none", "predict"};
+  for (int k = 0; k < 2; ++k) {
+    const std::string out = dir + "/" + modes[k];
+    r = RunLagCli("track --config " + TsConfig(modes[k]) + " --sequence " + sim +
+                  " --map gt --seed 1 --out " + out);
+    ASSERT_EQ(r.code, 0) << r.out;
+    r = RunLagCli("eval --gt " + sim + "/groundtruth.txt --est " + out +
+                  "/trajectory.txt --fit-time-offset --time-offset-range 0.06 --json");
+    ASSERT_EQ(r.code, 0) << r.out;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    lag[k] = j["time_offset_s"].get<double>();
+    ate[k] = j["ate_rmse_m"].get<double>();
+  }
+  std::printf("fitted lag: none %.1f ms (ATE %.2f cm), predict %.1f ms (ATE %.2f cm)\n", 1e3 * lag[0],
+              100 * ate[0], 1e3 * lag[1], 100 * ate[1]);
+  EXPECT_GT(lag[0], 0.015);                   // today's TS tracker lags by 15-30 ms
+  EXPECT_LT(std::abs(lag[1]), 0.5 * lag[0]);  // predict removes at least half of it
+  EXPECT_LT(ate[1], ate[0]);
+}
+
+TEST(LagCli, ConfigErrorsNameTheKey) {
+  LagCliResult r = RunLagCli("track --config " + TsConfig("sideways") +
+                             " --sequence simu_office_planar --duration 0.3 --out " + LagDir() + "/bad1");
+  EXPECT_NE(r.code, 0);
+  EXPECT_THAT(r.out, ::testing::HasSubstr("lag_compensation"));
+  EXPECT_THAT(r.out, ::testing::HasSubstr("none, predict, warp or warp_point"));
+  r = RunLagCli("track --config " + TsConfig("predict", "none") +
+                " --sequence simu_office_planar --duration 0.3 --out " + LagDir() + "/bad2");
+  EXPECT_NE(r.code, 0);
+  EXPECT_THAT(r.out, ::testing::HasSubstr("representations.ts.lag_compensation"));
+  EXPECT_THAT(r.out, ::testing::HasSubstr("motion model"));
+}
+
+}  // namespace
+}  // namespace evtrack

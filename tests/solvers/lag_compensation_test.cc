@@ -1,0 +1,115 @@
+// Lag compensation (solvers/vo/lag_compensation.h) with known motions and a
+// representation whose lag is a known function of the edge speed.
+#include "solvers/vo/lag_compensation.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "core/projection.h"
+#include "synthetic_scene.h"
+
+namespace evtrack {
+namespace {
+
+// lag = base_s + per_px_s * speed: known, so the test can check each point.
+class SpeedLagRepresentation : public Representation {
+ public:
+  SpeedLagRepresentation(double base_s, double per_px_s) : base_s_(base_s), per_px_s_(per_px_s) {}
+  std::string name() const override { return "speed_lag"; }
+  void AddEvents(const EventView&) override {}
+  std::shared_ptr<const TrackingImage> Build(int64_t) override { return nullptr; }
+  std::vector<float> BuildPositive(int64_t) override { return {}; }
+  uint64_t events_added() const override { return 0; }
+  int width() const override { return 346; }
+  int height() const override { return 260; }
+  double ExpectedLagS(double speed) const override { return base_s_ + per_px_s_ * speed; }
+
+ private:
+  double base_s_, per_px_s_;
+};
+
+// 346x260, value = slope_x * x + slope_y * y (gradient known everywhere).
+std::shared_ptr<TrackingImage> Ramp(double slope_x, double slope_y) {
+  std::vector<float> v(346 * 260);
+  for (int y = 0; y < 260; ++y)
+    for (int x = 0; x < 346; ++x) v[y * 346 + x] = static_cast<float>(100 + slope_x * x + slope_y * y);
+  return std::make_shared<TrackingImage>(346, 260, std::move(v), std::vector<uint8_t>(), 0);
+}
+
+std::vector<Eigen::Vector3d> SomePoints() {
+  return {{0.1, 0.05, 1.0}, {-0.2, 0.1, 1.5}, {0.3, -0.2, 2.0}, {0.0, 0.0, 1.2}, {5.0, 0.0, 1.0}};
+}
+
+TEST(LagCompensation, TwistPerSecondOfAKnownMotion) {
+  Vector6d xi;
+  xi << 0.4, -0.1, 0.2, 0.3, -0.5, 0.1;  // [rho; phi] per second
+  const SE3 T_t(ExpSO3(Eigen::Vector3d(0.1, 0.2, 0.3)), Eigen::Vector3d(1, 2, 3));
+  const SE3 T_earlier = T_t * SE3::Exp(-0.01 * xi);
+  EXPECT_LT((LagTwistPerSecond(T_t, T_earlier, 0.01) - xi).norm(), 1e-9);
+  EXPECT_TRUE(LagTwistPerSecond(T_t, T_t, 0.01).isZero(0.0));
+  EXPECT_TRUE(LagTwistPerSecond(T_t, T_earlier, 0.0).isZero(0.0));
+}
+
+TEST(LagCompensation, EachPointMovesByTheCameraMotionOverItsLag) {
+  const PinholeCamera cam = test_scene::Rig().rectified;
+  const SpeedLagRepresentation rep(0.02, 0.0);  // 20 ms whatever the speed
+  Vector6d xi;
+  xi << 0.5, 0.0, 0.1, 0.0, 0.3, 0.0;  // forward/sideways translation and a yaw rate
+  const SE3 T_cur_ref(ExpSO3(Eigen::Vector3d(0.0, 0.05, 0.0)), Eigen::Vector3d(0.01, 0.0, 0.02));
+  std::vector<Eigen::Vector3d> pts = SomePoints();
+  const LagCompensationResult r =
+      CompensateLag(LagCompensation::kWarpPoint, rep, *Ramp(1, 0), cam, T_cur_ref, xi, &pts);
+  EXPECT_EQ(r.points_moved, 4);  // the fifth projects outside the image
+  EXPECT_NEAR(r.lag_median_s, 0.02, 1e-12);
+  const SE3 T_back = SE3::Exp(0.02 * xi);  // camera at t - 20 ms from the camera at t
+  for (size_t i = 0; i < 4; ++i) {
+    // Where the lagged image shows the point, to first order in the lag.
+    const Eigen::Vector3d expected = T_back * (T_cur_ref * SomePoints()[i]);
+    EXPECT_LT((T_cur_ref * pts[i] - expected).norm(), 2e-4) << i;
+    EXPECT_GT((pts[i] - SomePoints()[i]).norm(), 5e-3) << i;
+  }
+  EXPECT_EQ(pts[4], SomePoints()[4]);
+  // No motion, or none asked for: nothing moves.
+  std::vector<Eigen::Vector3d> same = SomePoints();
+  CompensateLag(LagCompensation::kWarpPoint, rep, *Ramp(1, 0), cam, T_cur_ref, Vector6d::Zero(), &same);
+  CompensateLag(LagCompensation::kNone, rep, *Ramp(1, 0), cam, T_cur_ref, xi, &same);
+  EXPECT_EQ(same, SomePoints());
+}
+
+TEST(LagCompensation, LagFollowsTheSpeedAlongTheEdgeNormalAndFrameTakesTheMedian) {
+  const PinholeCamera cam = test_scene::Rig().rectified;
+  const SpeedLagRepresentation rep(0.0, 1e-4);  // lag = speed * 0.1 ms
+  Vector6d xi;
+  xi << 0.0, 0.3, 0.0, 0.0, 0.0, 0.0;  // the camera moves along y: image flow along y
+  // Gradient along x (vertical edges): the motion runs along them, no lag.
+  std::vector<Eigen::Vector3d> pts = SomePoints();
+  LagCompensationResult r =
+      CompensateLag(LagCompensation::kWarpPoint, rep, *Ramp(1, 0), cam, SE3(), xi, &pts);
+  EXPECT_EQ(r.points_moved, 4);
+  EXPECT_NEAR(r.lag_median_s, 0.0, 1e-12);
+  for (size_t i = 0; i < 4; ++i) EXPECT_LT((pts[i] - SomePoints()[i]).norm(), 1e-12);
+  // Gradient along y (horizontal edges): the whole flow is normal; points at
+  // different depths get different lags (flow = f 0.3 / z px/s).
+  pts = SomePoints();
+  r = CompensateLag(LagCompensation::kWarpPoint, rep, *Ramp(0, 1), cam, SE3(), xi, &pts);
+  std::vector<double> lags;
+  for (size_t i = 0; i < 4; ++i) {
+    const Eigen::Vector3d p = SomePoints()[i];
+    const Eigen::Vector3d Xdot(0.0, 0.3, 0.0);
+    const double speed = (ProjectRectifiedJacobian(cam, p) * Xdot).norm();
+    lags.push_back(1e-4 * speed);
+    EXPECT_LT((pts[i] - (p + lags.back() * Xdot)).norm(), 1e-12) << i;
+  }
+  // warp: every point by the median lag; predict: the lag, no point moves.
+  std::vector<double> sorted = lags;
+  std::sort(sorted.begin(), sorted.end());
+  pts = SomePoints();
+  r = CompensateLag(LagCompensation::kWarp, rep, *Ramp(0, 1), cam, SE3(), xi, &pts);
+  EXPECT_NEAR(r.lag_median_s, sorted[2], 1e-15);
+  for (size_t i = 0; i < 4; ++i)
+    EXPECT_LT((pts[i] - (SomePoints()[i] + sorted[2] * Eigen::Vector3d(0, 0.3, 0))).norm(), 1e-12) << i;
+}
+
+}  // namespace
+}  // namespace evtrack
