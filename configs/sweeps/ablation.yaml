@@ -33,6 +33,10 @@ variants:
   - {name: 9-reject, config: ../trackers/esvo/ts.yaml, overrides: {tracker.reject: evtrack}}
   - {name: 10-gt-map-2ev, config: ../trackers/esvo/ts.yaml, overrides: {gt_map.min_events_per_pixel: 2}}
   - {name: evtrack-TS, config: ../trackers/ts.yaml}
+  # issue 17: lag compensation (docs/lag.md), on evtrack's TS
+  - {name: lag-ts-predict, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: predict}}
+  - {name: lag-ts-warp, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: warp}}
+  - {name: lag-ts-warp_point, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: warp_point}}
   # --- on the literal EM4000 tracker
   - {name: L-EM4000, config: ../trackers/esvo/em4000.yaml}
   - name: 6-em-at-rate
@@ -40,6 +44,9 @@ variants:
     overrides: {representations.em.trigger: rate, representations.em.stamp: frame}
   - {name: 6-em-stamp-frame, config: ../trackers/esvo/em4000.yaml, overrides: {representations.em.stamp: frame}}
   - {name: evtrack-EM4000, config: ../trackers/em4000.yaml}
+  # issue 17: lag compensation on evtrack's EM4000
+  - {name: lag-em-predict, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: predict}}
+  - {name: lag-em-warp, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: warp}}
   # --- on the literal TSEM4000 tracker (lambda_th = 31)
   - {name: L-TSEM4000, config: ../trackers/esvo/tsem4000.yaml}
   - {name: 4-lambda-esvo, config: ../trackers/esvo/tsem4000.yaml, overrides: {policy.lambda_mode: esvo}}
