@@ -2,6 +2,7 @@
 
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -59,6 +60,22 @@ double TimeSurfaceLagS(double normal_speed_px_s, double decay_s, double blur_sig
   // For very slow edges a + r loses digits (a ~ -r + 1/r): use the series.
   const double a_plus_r = r > 1e3 ? 1.0 / r : a + r;
   return blur_sigma_px / v * a_plus_r;
+}
+
+TimeSurfaceLagTable::TimeSurfaceLagTable(double decay_s, double blur_sigma_px)
+    : decay_s_(decay_s), sigma_px_(blur_sigma_px), lag_s_(kSize) {
+  const double l0 = std::log(kMinSpeed), dl = (std::log(kMaxSpeed) - l0) / (kSize - 1);
+  for (int i = 0; i < kSize; ++i) lag_s_[i] = TimeSurfaceLagS(std::exp(l0 + i * dl), decay_s, blur_sigma_px);
+}
+
+double TimeSurfaceLagTable::LagS(double normal_speed_px_s) const {
+  const double v = std::abs(normal_speed_px_s);
+  if (!(v >= kMinSpeed && v <= kMaxSpeed)) return TimeSurfaceLagS(v, decay_s_, sigma_px_);
+  const double l0 = std::log(kMinSpeed), dl = (std::log(kMaxSpeed) - l0) / (kSize - 1);
+  const double x = (std::log(v) - l0) / dl;
+  const int i = std::min(static_cast<int>(x), kSize - 2);
+  const double w = x - i;
+  return (1 - w) * lag_s_[i] + w * lag_s_[i + 1];
 }
 
 double BlurKernelSigmaPx(int kernel_size, double sigma) {

@@ -23,6 +23,7 @@
 // and its centre lags the newest edge by W / 2 (EventMap's window middle).
 
 #include <string>
+#include <vector>
 
 namespace evtrack {
 
@@ -48,6 +49,22 @@ double InverseMillsRatioRoot(double r);
 // speed |normal_speed_px_s| (0: decay_s, the limit), for decay_s > 0 and
 // blur_sigma_px >= 0 (0: no blur, lag 0 for any v > 0).
 double TimeSurfaceLagS(double normal_speed_px_s, double decay_s, double blur_sigma_px);
+
+// TimeSurfaceLagS tabulated once for one decay and blur: kSize speeds
+// log-spaced over [kMinSpeed, kMaxSpeed] px/s, linear in log(speed) between
+// them (relative error < 5e-4, LagModel test); the exact function outside.
+// What the tracker calls per map point (the bisection costs ~5 us).
+class TimeSurfaceLagTable {
+ public:
+  static constexpr int kSize = 512;
+  static constexpr double kMinSpeed = 0.1, kMaxSpeed = 1e5;
+  TimeSurfaceLagTable(double decay_s, double blur_sigma_px);
+  double LagS(double normal_speed_px_s) const;
+
+ private:
+  double decay_s_, sigma_px_;
+  std::vector<double> lag_s_;
+};
 
 // The standard deviation [px] of the discrete Gaussian the tracking images
 // are blurred with (image_ops.h's GaussianKernel taps): 1.0 for the default

@@ -107,13 +107,14 @@ TimeSurface::TimeSurface(const StereoRig& rig, CameraSide side, const TimeSurfac
   CHECK(options_.Check(&why)) << why;
   CHECK(ParsePolarityMode(options_.polarity, &polarity_));
   CHECK(ParseLagCompensation(options_.lag_compensation, &lag_compensation_));
-  blur_sigma_px_ = BlurKernelSigmaPx(options_.blur_kernel, options_.blur_sigma);
+  lag_table_ = std::make_unique<TimeSurfaceLagTable>(
+      options_.decay_s, BlurKernelSigmaPx(options_.blur_kernel, options_.blur_sigma));
   t_last_rel_.assign(static_cast<size_t>(rect_.width()) * rect_.height(), -kInf);
   positive_.resize(t_last_rel_.size());
 }
 
 double TimeSurface::ExpectedLagS(double normal_speed_px_s) const {
-  return TimeSurfaceLagS(normal_speed_px_s, options_.decay_s, blur_sigma_px_);
+  return lag_table_->LagS(normal_speed_px_s);
 }
 
 std::unique_ptr<Representation> TimeSurface::Create(YamlReader* options, const StereoRig& rig,

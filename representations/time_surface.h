@@ -77,7 +77,7 @@ class TimeSurface : public Representation {
   std::shared_ptr<const TrackingImage> Build(int64_t t_ns) override;
   std::vector<float> BuildPositive(int64_t t_ns) override;
   std::shared_ptr<const TrackingImage> BuildPositiveImage(int64_t t_ns) override;
-  // TimeSurfaceLagS at the options' decay and blur.
+  // TimeSurfaceLagS at the options' decay and blur (tabulated).
   double ExpectedLagS(double normal_speed_px_s) const override;
   LagCompensation lag_compensation() const override { return lag_compensation_; }
   uint64_t events_added() const override { return events_added_; }
@@ -100,7 +100,7 @@ class TimeSurface : public Representation {
   TimeSurfaceOptions options_;
   PolarityMode polarity_ = PolarityMode::kBoth;
   LagCompensation lag_compensation_ = LagCompensation::kNone;
-  double blur_sigma_px_ = 0;  // of the blur kernel (BlurKernelSigmaPx)
+  std::unique_ptr<TimeSurfaceLagTable> lag_table_;  // at the options' decay and blur
   EventRectifier rect_;
   // Per-pixel latest event time, stored as (t - t_origin_ns_) in double ns:
   // exact for |t - t_origin| < 2^53 ns (104 days), and unlike int64 it

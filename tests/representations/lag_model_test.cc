@@ -152,7 +152,15 @@ TEST(LagModel, RepresentationsReportTheirLagAndCheckTheOption) {
   to.lag_compensation = "predict";
   const TimeSurface ts(rig, CameraSide::kLeft, to);
   EXPECT_EQ(ts.lag_compensation(), LagCompensation::kPredict);
-  EXPECT_DOUBLE_EQ(ts.ExpectedLagS(150.0), TimeSurfaceLagS(150.0, 0.02, 1.0));
+  EXPECT_NEAR(ts.ExpectedLagS(150.0), TimeSurfaceLagS(150.0, 0.02, 1.0),
+              5e-4 * TimeSurfaceLagS(150.0, 0.02, 1.0));
+  // The table against the function, between and outside its nodes.
+  const TimeSurfaceLagTable table(0.03, 1.0);
+  for (double v : {0.01, 0.1, 0.37, 3.3, 47.0, 100.0, 777.7, 1e4, 1e5, 3e5}) {
+    const double exact = TimeSurfaceLagS(v, 0.03, 1.0);
+    EXPECT_NEAR(table.LagS(v), exact, 5e-4 * exact) << v;
+    EXPECT_EQ(table.LagS(-v), table.LagS(v));
+  }
   EventMapOptions eo;
   eo.num_events = 3 * kH;
   eo.lag_compensation = "warp_point";
