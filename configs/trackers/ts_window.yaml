@@ -13,6 +13,7 @@ representations:
     polarity: both
     median_filter: 0
     quantize_8bit: false  # true: the original's 8-bit images
+    lag_compensation: none  # none | predict | warp | warp_point (docs/lag.md)
   em:
     num_events: 4000      # N latest left events
     blur_kernel: 5
@@ -20,6 +21,7 @@ representations:
     polarity: both
     stamp: frame        # pose stamped at the frame time
     trigger: rate       # built at the tracking rate
+    lag_compensation: none  # none | predict | warp | warp_point (needs stamp: frame)
 tracker:
   solver: ceres               # ceres (the reference) | lean (the same LM on the 6x6 normal equations: fast)
                               # | esvo_batched (ESVO's scheme: one step per batch); solvers/lean_solver.h
