@@ -39,12 +39,26 @@ function(evtrack_test)
   add_executable(${T_NAME} ${srcs})
   target_link_libraries(${T_NAME} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_options(${T_NAME} PRIVATE ${EVTRACK_WARNINGS})
-  target_compile_definitions(${T_NAME} PRIVATE
-      EVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" EVTRACK_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  # EVTRACK_SOURCE_DIR / EVTRACK_BINARY_DIR come from tests/test_paths.h and the
+  # one generated file behind it, so test compile lines hold no absolute path.
+  evtrack_test_paths_library()
+  target_link_libraries(${T_NAME} PRIVATE evtrack_test_paths)
+  target_compile_options(${T_NAME} PRIVATE -include ${PROJECT_SOURCE_DIR}/tests/test_paths.h)
   # Each build tree has its own temp folder for ::testing::TempDir(), so that
   # two checkouts (or the Release and sanitizer builds) running their suites
   # at the same time never share a file of a test.
   file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_tmp)
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
       ENVIRONMENT "TEST_TMPDIR=${CMAKE_BINARY_DIR}/test_tmp")
+endfunction()
+
+# evtrack_test_paths_library(): the static library of the generated test_paths.cc
+# (this build tree's paths; tests/test_paths.h). Created once per build tree.
+function(evtrack_test_paths_library)
+  if(TARGET evtrack_test_paths)
+    return()
+  endif()
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/test_paths.cc.in ${CMAKE_BINARY_DIR}/generated/test_paths.cc @ONLY)
+  add_library(evtrack_test_paths STATIC ${CMAKE_BINARY_DIR}/generated/test_paths.cc)
+  target_include_directories(evtrack_test_paths PRIVATE ${PROJECT_SOURCE_DIR})
 endfunction()
