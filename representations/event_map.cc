@@ -32,6 +32,9 @@ void Validate(const EventMapOptions& o, std::string* key, std::string* why) {
     *key = "lag_compensation";
     *why = "'" + o.lag_compensation +
            "' keeps the pose at the frame time and needs stamp: frame (stamp: window_middle re-stamps it)";
+  } else if (o.every_n_check != "event" && o.every_n_check != "tracking_rate") {
+    *key = "every_n_check";
+    *why = "must be event or tracking_rate, got '" + o.every_n_check + "'";
   }
 }
 
@@ -134,6 +137,7 @@ std::shared_ptr<const TrackingImage> EventMap::Build(int64_t t_ns) {
   since_build_ = 0;
   std::vector<float> values(positive_.size());
   blur_.BlurNegative(positive_.data(), values.data());
+  if (options_.quantize_8bit) RoundNegativeTo8Bit(values.data(), values.size());
   return std::make_shared<const TrackingImage>(rect_.width(), rect_.height(), std::move(values),
                                                rect_.valid_mask(), stamp);
 }

@@ -10,8 +10,15 @@
 // When to build (option `trigger`, trigger_every_n_events()):
 //   rate     (default) at the same fixed rate as the TS (100 Hz);
 //   every_n  whenever N new left events arrived, as the reference's EM-only
-//            tracker: the odometry (solvers/vo/odometry.h) then ticks each
-//            time N new raw left events have been read.
+//            tracker. Option `every_n_check` says when that is checked:
+//            event (default): the odometry (solvers/vo/odometry.h) ticks at
+//              the N-th new raw left event, however often that is;
+//            tracking_rate: on the pipeline.tracking_rate_hz grid, at the
+//              first grid time with >= N new raw left events since the last
+//              tick, as the original (its check sits in a 100 Hz loop), so at
+//              most tracking_rate_hz solves per second.
+// quantize_8bit: the blurred image is rounded to an integer 0..255 before
+// the negative, as the original's GaussianBlur on its 8-bit event map.
 // Stamp of the pose it gives (option `stamp`): the frame time t (default),
 // or window_middle = (t of the oldest + t of the newest event used) / 2, as
 // the reference. TrackingImage::t_ns() carries that stamp.
@@ -38,6 +45,10 @@ struct EventMapOptions {
   // none | predict | warp | warp_point (representations/lag_model.h), the
   // lag being t - the window's middle; needs stamp: frame.
   std::string lag_compensation = "none";
+  // With trigger every_n: event | tracking_rate (see above).
+  std::string every_n_check = "event";
+  // The original's 8-bit blurred image (see above).
+  bool quantize_8bit = false;
 
   template <class Self, class V>
   static void Fields(Self& s, V&& v) {
@@ -48,6 +59,8 @@ struct EventMapOptions {
     v("stamp", s.stamp);
     v("trigger", s.trigger);
     v("lag_compensation", s.lag_compensation);
+    v("every_n_check", s.every_n_check);
+    v("quantize_8bit", s.quantize_8bit);
   }
 
   void Read(YamlReader& r);  // throws Error naming file and key; calls r.Finish()
@@ -72,6 +85,7 @@ class EventMap : public Representation {
   // Build time - window middle of the last Build (the same for any speed).
   double ExpectedLagS(double normal_speed_px_s) const override;
   LagCompensation lag_compensation() const override { return lag_compensation_; }
+  bool every_n_on_rate_grid() const override { return options_.every_n_check == "tracking_rate"; }
   uint64_t events_added() const override { return events_added_; }
   int width() const override { return rect_.width(); }
   int height() const override { return rect_.height(); }

@@ -190,6 +190,11 @@ std::vector<float> NegativeImage(const std::vector<float>& in) {
   return out;
 }
 
+void RoundNegativeTo8Bit(float* negative, size_t n) {
+  for (size_t i = 0; i < n; ++i)
+    negative[i] = 255.f - std::min(255.f, std::max(0.f, std::nearbyint(255.f - negative[i])));
+}
+
 void MedianFilter(const float* in, int width, int height, int size, float* out) {
   CHECK(size == 3 || size == 5) << "median filter size must be 3 or 5, got " << size;
   const cv::Mat src(height, width, CV_32F, const_cast<float*>(in));

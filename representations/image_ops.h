@@ -55,6 +55,11 @@ void GaussianBlur(const float* in, int width, int height, int kernel_size, doubl
 void NegativeImage(const float* in, size_t n, float* out);
 std::vector<float> NegativeImage(const std::vector<float>& in);
 
+// The negative of an 8-bit image: negative[i] = 255 - clamp(round(255 -
+// negative[i]), 0, 255) (round half to even), i.e. the blurred positive
+// rounded to an integer as OpenCV's GaussianBlur on CV_8U stores it.
+void RoundNegativeTo8Bit(float* negative, size_t n);
+
 // Median filter of odd size 3 or 5 (OpenCV medianBlur on CV_32F; borders
 // replicated); `out` may alias `in`.
 void MedianFilter(const float* in, int width, int height, int size, float* out);

@@ -66,6 +66,10 @@ class Representation {
   // `trigger: every_n`; the odometry then ticks on events, not on the rate
   // grid); 0 = at the fixed tracking rate.
   virtual uint64_t trigger_every_n_events() const { return 0; }
+  // With trigger_every_n_events() > 0: true = the N new events are checked
+  // only on the tracking-rate grid (at most tracking_rate_hz ticks per s),
+  // false = a tick at the N-th new event.
+  virtual bool every_n_on_rate_grid() const { return false; }
   // The lag [s] of the last image Build returned behind the camera at its
   // build time, for an edge moving at normal speed normal_speed_px_s
   // (representations/lag_model.h); 0 by default (no lag known).

@@ -188,8 +188,7 @@ std::shared_ptr<const TrackingImage> TimeSurface::Build(int64_t t_ns) {
     if (options_.median_filter > 0)
       MedianFilter(positive_.data(), rect_.width(), rect_.height(), options_.median_filter, positive_.data());
     blur_.BlurNegative(positive_.data(), values.data());
-    // 255 - round(blurred): the negative of the 8-bit blurred image.
-    for (float& v : values) v = 255.f - std::min(255.f, std::max(0.f, std::nearbyint(255.f - v)));
+    RoundNegativeTo8Bit(values.data(), values.size());  // the negative of the 8-bit blurred image
   } else if (options_.median_filter > 0) {
     Positive(t_ns, positive_.data());
     MedianFilter(positive_.data(), rect_.width(), rect_.height(), options_.median_filter, positive_.data());

@@ -6,16 +6,20 @@
 # ground truth after a lost frame). Lambda statistics per run come from
 # frames.csv (scripts/lambda_stats).
 #   evtrack sweep --config configs/sweeps/ablation.yaml --out results/ablation --jobs 2
-# Reduced (README): --duration 3 --trials 1.
+# Reduced (README): --duration 3 --trials 2.
 name: ablation
 trials: 2
 seed: 1
 duration_s: -1
-sequences:
+sequences:               # every built-in sequence (evtrack simulate --help)
   - simu_office_planar
+  - simu_poster_planar
+  - simu_checkerboard_planar
   - simu_office_6dof
+  - simu_poster_6dof
   - simu_checkerboard_6dof
   - simu_office_hover
+  - simu_boxes_6dof
 variants:
   # --- on the literal TS tracker
   - {name: L-TS, config: ../trackers/esvo/ts.yaml}
@@ -43,6 +47,8 @@ variants:
     config: ../trackers/esvo/em4000.yaml
     overrides: {representations.em.trigger: rate, representations.em.stamp: frame}
   - {name: 6-em-stamp-frame, config: ../trackers/esvo/em4000.yaml, overrides: {representations.em.stamp: frame}}
+  - {name: 6-em-uncapped, config: ../trackers/esvo/em4000.yaml, overrides: {representations.em.every_n_check: event}}
+  - {name: 6-float-em, config: ../trackers/esvo/em4000.yaml, overrides: {representations.em.quantize_8bit: false}}
   - {name: evtrack-EM4000, config: ../trackers/em4000.yaml}
   # issue 17: lag compensation on evtrack's EM4000
   - {name: lag-em-predict, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: predict}}

@@ -26,6 +26,7 @@ Odometry::Odometry(const Sequence& seq, const TrackerConfig& config, const Odome
     em_ = CreateRepresentation("em", &r, rig_, CameraSide::kLeft);
   }
   every_n_ = em_->trigger_every_n_events();
+  every_n_grid_ = every_n_ > 0 && em_->every_n_on_rate_grid();
   if (every_n_ > 0 && !policy_->MayUse(RepresentationKind::kEm))
     throw Error(config_.file + ": " +
                 KeyError("representations.em.trigger", "every_n ticks on the EM's events, but policy '" +
@@ -140,6 +141,21 @@ Status Odometry::NextTick(int64_t* t_ns, bool* have) {
     *t_ns = t;
     *have = t <= t_stop_;
     return Status::Ok();
+  }
+  if (every_n_grid_) {
+    // On the tracking-rate grid: the first grid time after the last tick with
+    // >= N raw left events in (last tick, t] (pending_left_ holds the events
+    // after the last tick), as the original's check inside its 100 Hz loop.
+    for (int64_t g = (t_last_tick_ - t_start_) / dt_tick_ + 1;; ++g) {
+      const int64_t t = t_start_ + g * dt_tick_;
+      if (t > t_stop_) return Status::Ok();
+      EVTRACK_RETURN_IF_ERROR(ReadLeftUntil(t + 1));
+      if (pending_left_.UpperBound(t) >= every_n_) {
+        *t_ns = t;
+        *have = true;
+        return Status::Ok();
+      }
+    }
   }
   // Event-driven: the stamp of the N-th raw left event after the last tick.
   const int64_t chunk_ns = std::max<int64_t>(1, SecToNs(options_.event_chunk_s));

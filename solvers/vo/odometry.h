@@ -23,7 +23,9 @@
 //
 // Ticks: every 1 / pipeline.tracking_rate_hz from t_start (k >= 1, integer
 // ns), or, when the EM's trigger is every_n, at the stamp of every N-th new
-// raw left event (NextTick tells the next one).
+// raw left event, or (em.every_n_check: tracking_rate) at the grid times
+// above that follow >= N new raw left events since the last tick (NextTick
+// tells the next one).
 //
 // Poses: T_world_cam of the RECTIFIED left camera inside; the trajectory and
 // FrameRecord::T_world_cam are of the RAW left camera (T_world_rect *
@@ -131,7 +133,8 @@ class Odometry {
   SE3 T_rect_raw_;  // rectified <- raw left camera
 
   int64_t t_start_ = 0, t_stop_ = 0, dt_tick_ = 0;
-  uint64_t every_n_ = 0;  // > 0: event-driven ticks
+  uint64_t every_n_ = 0;       // > 0: event-driven ticks
+  bool every_n_grid_ = false;  // every_n checked on the tracking-rate grid (em.every_n_check)
   int64_t k_ = 0, t_last_tick_ = 0;
   EventStream chunk_, pending_left_, recent_left_, recent_right_;
   int64_t read_left_until_ = 0;  // events with t < this have been read from the left source

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/time.h"
 #include "tests/representations/test_util.h"
 
@@ -81,6 +83,30 @@ TEST(EventMap, StampIsFrameTimeOrWindowMiddle) {
   EXPECT_EQ(frame.Build(t)->t_ns(), t);
   // Window: events 200..299 ms -> middle 249.5 ms.
   EXPECT_EQ(middle.Build(t)->t_ns(), 249500 * kNsPerUs);
+}
+
+// em.quantize_8bit: the original blurs its 8-bit (CV_8UC1) event map, so
+// the blurred image is stored rounded. One event through the 5x5 binomial
+// blur: centre 255 * 36/256 = 35.86 -> 36, next-but-one 255 * 6/256 = 5.98 -> 6.
+TEST(EventMap, Quantize8BitRoundsTheBlurredImageLikeTheOriginal) {
+  const StereoRig rig = SmallRig();
+  EventMapOptions o;  // 5x5 binomial blur
+  o.num_events = 10;
+  EventMap plain(rig, CameraSide::kLeft, o);
+  o.quantize_8bit = true;
+  EventMap q(rig, CameraSide::kLeft, o);
+  EventStream s;
+  s.Append(Event{20, 15, 0, 1});
+  plain.AddEvents(s.All());
+  q.AddEvents(s.All());
+  const auto a = plain.Build(0), b = q.Build(0);
+  for (float v : b->values()) ASSERT_EQ(v, std::nearbyint(v));
+  EXPECT_NEAR(a->at(20, 15), 255.0 - 255.0 * 36.0 / 256.0, 1e-3);
+  EXPECT_EQ(b->at(20, 15), 255.f - 36.f);
+  EXPECT_EQ(b->at(22, 15), 255.f - 6.f);
+  EXPECT_EQ(b->at(22, 17), 255.f - 1.f);  // 255 / 256 = 0.996 -> 1
+  EXPECT_NE(a->at(20, 15), b->at(20, 15));
+  EXPECT_EQ(a->at(0, 0), b->at(0, 0));  // blank stays 255
 }
 
 TEST(EventMap, NewWindowReadyAfterNNewEvents) {

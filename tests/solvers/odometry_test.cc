@@ -321,6 +321,42 @@ TEST(Odometry, EveryNTicksOnEvents) {
   EXPECT_EQ(r.result.em_frames, static_cast<int>(r.result.frames.size()));
 }
 
+// em.every_n_check: tracking_rate checks for N new events only on the
+// 100 Hz grid (the original's loop), so 500 new events every 5 ms still give
+// one tick per 10 ms, each on the grid; with `event` (the default) a tick at
+// every 500th event: twice as many.
+TEST(Odometry, EveryNCheckedOnTheTrackingRateGridIsCapped) {
+  FakeSequence seq;
+  const std::string em = kScripted +
+                         "policy:\n  name: em\nrepresentations:\n  em:\n    num_events: 500\n"
+                         "    trigger: every_n\n";
+  const OdoRun by_event = RunAll(seq, Config(em));
+  const OdoRun on_grid = RunAll(seq, Config(em + "    every_n_check: tracking_rate\n"));
+  EXPECT_NEAR(static_cast<double>(by_event.result.frames.size()), seq.left_events() / 500.0, 1.0);
+  EXPECT_NEAR(static_cast<double>(on_grid.result.frames.size()), 100.0, 1.0);
+  for (const FrameRecord& r : on_grid.result.frames) ASSERT_EQ((r.t_ns - kT0) % SecToNs(0.01), 0) << r.t_ns;
+  // Where N new events take longer than a grid step, the grid time after the
+  // N-th: 2000 events arrive in 20 ms, so one tick per 20 ms (50 in 1 s).
+  const OdoRun slow = RunAll(seq, Config(kScripted + "policy:\n  name: em\nrepresentations:\n  em:\n"
+                                                     "    num_events: 2000\n    trigger: every_n\n"
+                                                     "    every_n_check: tracking_rate\n"));
+  EXPECT_NEAR(static_cast<double>(slow.result.frames.size()), 50.0, 1.0);
+  for (size_t i = 1; i < slow.result.frames.size(); ++i)
+    ASSERT_EQ(slow.result.frames[i].t_ns - slow.result.frames[i - 1].t_ns, SecToNs(0.02)) << i;
+}
+
+TEST(Odometry, EveryNCheckMustBeEventOrTrackingRate) {
+  FakeSequence seq;
+  try {
+    OdometryOptions oo;
+    oo.map_source = "test_map";
+    Odometry odo(seq, Config("representations:\n  em:\n    every_n_check: sometimes\n"), oo);
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("every_n_check"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Odometry, EveryNWithAPolicyThatNeverUsesTheEmIsAnError) {
   FakeSequence seq;
   OdometryOptions oo;

@@ -22,7 +22,9 @@ representations:
     blur_sigma: 0.0
     polarity: both
     stamp: window_middle         # cur_.t_ = (first + last event) / 2
-    trigger: every_n              # solves when N new events arrived
+    trigger: every_n              # solves when N new events arrived (Tracking.cpp:275)
+    every_n_check: tracking_rate  # checked inside the 100 Hz loop (Tracking.cpp:243, 422): at most 100 solves/s
+    quantize_8bit: true           # CV_8UC1 event map (Tracking.cpp:299), GaussianBlur on mono8
 tracker:
   solver: esvo_batched          # 10 outer iterations, Eigen LM one step per batch of 300
   esvo_batch_size: 300          # BATCH_SIZE
@@ -52,7 +54,7 @@ degeneracy:
 estimator:
   name: per_frame
 pipeline:
-  tracking_rate_hz: 100          # (every_n ticks on events; the original checks at 100 Hz)
+  tracking_rate_hz: 100          # the grid every_n is checked on (tracking_rate_hz: 100, cfg/tracking/tracking_simu.yaml)
   map: auto
   reinit: auto
 gt_map:

@@ -23,6 +23,8 @@ representations:
     polarity: both
     stamp: frame                 # TSEM stamps the TS time
     trigger: rate                 # on the TS cadence
+    every_n_check: tracking_rate  # (read only with trigger: every_n) as the EM configs
+    quantize_8bit: true           # (EM unused by the TS tracker) as the EM configs
 tracker:
   solver: esvo_batched          # 10 outer iterations, Eigen LM one step per batch of 300
   esvo_batch_size: 300          # BATCH_SIZE

@@ -24,6 +24,8 @@ representations:
     polarity: both
     stamp: frame                 # TSEM stamps the TS time
     trigger: rate                 # on the TS cadence
+    every_n_check: tracking_rate  # (read only with trigger: every_n) as the EM configs
+    quantize_8bit: true           # CV_8UC1 event map (Tracking.cpp:512), GaussianBlur on mono8
 tracker:
   solver: esvo_batched          # 10 outer iterations, Eigen LM one step per batch of 300
   esvo_batch_size: 300          # BATCH_SIZE
