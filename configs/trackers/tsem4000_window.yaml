@@ -22,6 +22,8 @@ representations:
     polarity: both
     stamp: frame        # pose stamped at the frame time
     trigger: rate       # built at the tracking rate
+    every_n_check: event  # with every_n: event (at the N-th new event) | tracking_rate (the original: at most 100/s)
+    quantize_8bit: false  # true: the original's 8-bit blurred EM
     lag_compensation: none  # none | predict | warp | warp_point (needs stamp: frame)
 tracker:
   solver: ceres               # ceres (the reference) | lean (the same LM on the 6x6 normal equations: fast)
