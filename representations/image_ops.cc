@@ -65,7 +65,7 @@ void GaussianBlurNegative::BlurNegativeRows(const RowSource& row, float* out) { 
 namespace {
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define EVTRACK_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#define EVTRACK_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define EVTRACK_SIMD_CLONES
 #endif

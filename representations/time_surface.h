@@ -10,9 +10,22 @@
 // Cost: AddEvents is O(1) per event (one LUT read, one store). Build is
 // O(W*H) per frame in ONE pass over the rows (decay with a polynomial exp,
 // relative error < 3e-7, no libm call; separable blur through a ring of
-// rows; negative), vectorised, AVX2 picked at run time. Memory: one double per rectified pixel (~720 KB at
-// 346x260) plus scratch, independent of the stream length. Pixels whose latest event is older than 24 decays
-// (255 * exp(-24) ~ 1e-8) are exactly 0. The caller builds at a fixed rate (100 Hz in the paper and ESVO).
+// rows; negative), vectorised, AVX2 / AVX-512 picked at run time, into the
+// buffer of an earlier image when nobody holds that one any more (no
+// allocation, no page faults). Memory: one int32 per rectified pixel
+// (~360 KB at 346x260) plus scratch, independent of the stream length.
+// Pixels whose latest event is older than 24 decays (255 * exp(-24) ~ 1e-8)
+// are exactly 0. The caller builds at a fixed rate (100 Hz in the paper and
+// ESVO).
+//
+// Timestamps are kept as int32 ticks after a moving origin: 1 tick = 1 ns
+// (exact) for decays up to 44 ms, else ceil(24 decay / (2^30 - 2)) ns (times
+// floored to a tick, < 3e-8 decay). When an event lies 2^30 ticks (~1.07 s
+// at 1 ns) after the origin, the origin moves to it and every pixel is
+// shifted (one pass over the pixels, about once a second); pixels then more
+// than 2^30 ticks older than that event are forgotten, which only a Build
+// at a time before that event could have seen.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -97,20 +110,29 @@ class TimeSurface : public Representation {
   void Positive(int64_t t_ns, float* out) const;
   void PositiveRows(int64_t t_ns, int y0, int rows, float* out) const;
 
+  // Moves the origin to the tick `rel` (relative to the current one).
+  void Rebase(int64_t rel);
+  // A TrackingImage with this image's size and mask whose buffer may be
+  // overwritten: a pooled one nobody else holds, else a new one.
+  std::shared_ptr<TrackingImage> OutputImage(int64_t t_ns, float** values);
+
   TimeSurfaceOptions options_;
   PolarityMode polarity_ = PolarityMode::kBoth;
   LagCompensation lag_compensation_ = LagCompensation::kNone;
   std::unique_ptr<TimeSurfaceLagTable> lag_table_;  // at the options' decay and blur
   EventRectifier rect_;
-  // Per-pixel latest event time, stored as (t - t_origin_ns_) in double ns:
-  // exact for |t - t_origin| < 2^53 ns (104 days), and unlike int64 it
-  // converts to float in SIMD on any x86-64, so Build vectorises.
-  // -infinity = no event yet.
-  std::vector<double> t_last_rel_;
+  // Per-pixel latest event time in ticks after t_origin_ns_ (see above);
+  // kNeverTick = no event yet (or forgotten). Every other value lies in
+  // [-(2^30 - 1), 2^30].
+  static constexpr int32_t kNeverTick = INT32_MIN;
+  std::vector<int32_t> t_last_ticks_;
   int64_t t_origin_ns_ = 0;
+  int64_t tick_ns_ = 1;
   bool has_origin_ = false;
   GaussianBlurNegative blur_;
   std::vector<float> positive_;  // scratch
+  // Images handed out by Build, reused once only this pool holds them.
+  std::vector<std::shared_ptr<TrackingImage>> pool_;
   uint64_t events_added_ = 0, events_used_ = 0;
 };
 

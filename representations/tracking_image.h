@@ -50,6 +50,14 @@ class TrackingImage {
   const std::vector<float>& values() const { return values_; }
   const std::vector<uint8_t>& valid() const { return valid_; }
   float at(int x, int y) const { return values_[static_cast<size_t>(y) * width_ + x]; }
+  // For a builder that recycles an image only it still holds
+  // (shared_ptr::use_count() == 1, so no reader can see the change): the
+  // value buffer to overwrite in place and the image's new time. Size, mask,
+  // kind and interpolator stay (representations/time_surface.cc).
+  float* RecycleValues(int64_t t_ns) {
+    t_ns_ = t_ns;
+    return values_.data();
+  }
 
   // True if (x, y) lies inside [0, w-1] x [0, h-1] and its nearest pixel is
   // inside the mask.

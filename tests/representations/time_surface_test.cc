@@ -295,3 +295,119 @@ TEST(TimeSurface, FusedBuildEqualsSeparatePassesBitForBit) {
 
 }  // namespace
 }  // namespace evtrack
+
+namespace evtrack {
+namespace {
+
+// The int32 tick storage moves its origin about once a second (1 ns ticks):
+// a stream over many origins gives the closed form at every pixel, keeps
+// last_t_ns exact, and forgets nothing a Build at the latest time can see.
+TEST(TimeSurface, LongStreamsAcrossOriginMovesMatchTheClosedForm) {
+  const StereoRig rig = test::SmallRig();
+  TimeSurface ts(rig, CameraSide::kLeft, NoFilter());
+  const int64_t t0 = 1600000000 * kNsPerSec + 987654321;  // epoch-scale stamps
+  int64_t t = t0;
+  std::vector<int64_t> last(40 * 30, TimeSurface::kNever);
+  uint64_t z = 99;
+  for (int chunk = 0; chunk < 60; ++chunk) {  // 60 chunks of 0.1-0.3 s: ~12 s, many moves
+    EventStream s;
+    for (int i = 0; i < 200; ++i) {
+      z = z * 6364136223846793005ULL + 1442695040888963407ULL;
+      t += static_cast<int64_t>((z >> 40) % 1500000) + 1;  // up to 1.5 ms apart
+      const int x = static_cast<int>((z >> 20) % 40), y = static_cast<int>((z >> 8) % 30);
+      s.Append(static_cast<uint16_t>(x), static_cast<uint16_t>(y), t, 1);
+      last[y * 40 + x] = t;
+    }
+    ts.AddEvents(s.All());
+    const int64_t tq = t + 7 * kNsPerMs;
+    const std::vector<float> I = ts.BuildPositive(tq);
+    for (int k = 0; k < 40 * 30; ++k) {
+      const int64_t got = ts.last_t_ns(k % 40, k / 40);
+      if (last[k] != TimeSurface::kNever && t - last[k] < kNsPerSec) {
+        ASSERT_EQ(got, last[k]) << k;  // exact, 1 ns ticks
+      } else {
+        ASSERT_TRUE(got == last[k] || got == TimeSurface::kNever) << k;  // or forgotten when > 2^30 ns old
+      }
+      const double age = NsToSec(tq - last[k]);
+      if (last[k] == TimeSurface::kNever || age > 24 * 0.03 + 1e-6) {
+        ASSERT_EQ(I[k], 0.f) << "chunk " << chunk << " px " << k;
+      } else if (age < 24 * 0.03 - 1e-6) {
+        const double expected = 255.0 * std::exp(-age / 0.03);
+        ASSERT_NEAR(I[k], expected, 5e-7 * expected + 1e-30) << "chunk " << chunk << " px " << k;
+      }
+    }
+  }
+}
+
+// Decays above 44.7 ms use ticks of more than 1 ns (the cutoff must fit in
+// 2^30 ticks): values still follow the closed form, at query times long
+// after the first event.
+TEST(TimeSurface, LongDecaysUseCoarserTicksAndStayAccurate) {
+  const StereoRig rig = test::SmallRig();
+  for (const double decay : {0.05, 1.0, 50.0}) {
+    TimeSurface ts(rig, CameraSide::kLeft, NoFilter(decay));
+    const int64_t t0 = 3 * kNsPerSec + 17;
+    const EventStream a = Stream({{3, 4, t0, 1}});
+    ts.AddEvents(a.All());
+    const int64_t t1 = t0 + SecToNs(5 * decay);
+    const EventStream b = Stream({{5, 6, t1, 0}});
+    ts.AddEvents(b.All());
+    const int64_t tq = t1 + SecToNs(0.5 * decay);
+    const std::vector<float> I = ts.BuildPositive(tq);
+    EXPECT_NEAR(I[4 * 40 + 3], 255.0 * std::exp(-5.5), 1e-6 * 255.0 * std::exp(-5.5)) << decay;
+    EXPECT_NEAR(I[6 * 40 + 5], 255.0 * std::exp(-0.5), 1e-6 * 255.0) << decay;
+    EXPECT_EQ(ts.BuildPositive(t1)[6 * 40 + 5], 255.f) << decay;
+    EXPECT_EQ(ts.BuildPositive(t0 + SecToNs(25 * decay))[4 * 40 + 3], 0.f) << decay;
+    EXPECT_LE(std::abs(ts.last_t_ns(3, 4) - t0), SecToNs(24 * decay) / (int64_t{1} << 30) + 1) << decay;
+  }
+}
+
+// A query long before every event (all pixels "after t": 255) or long after
+// (all cut off: 0) is handled without overflow.
+TEST(TimeSurface, QueriesFarFromTheEventsSaturate) {
+  const StereoRig rig = test::SmallRig();
+  TimeSurface ts(rig, CameraSide::kLeft, NoFilter());
+  const EventStream s = Stream({{3, 4, 100 * kNsPerSec, 1}});
+  ts.AddEvents(s.All());
+  EXPECT_EQ(ts.BuildPositive(0)[4 * 40 + 3], 255.f);
+  EXPECT_EQ(ts.BuildPositive(100 * kNsPerSec - 5 * kNsPerSec)[4 * 40 + 3], 255.f);
+  EXPECT_EQ(ts.BuildPositive(100 * kNsPerSec + 5 * kNsPerSec)[4 * 40 + 3], 0.f);
+  EXPECT_EQ(ts.BuildPositive(100000 * kNsPerSec)[4 * 40 + 3], 0.f);
+}
+
+// Build reuses the buffer of an earlier image only once nobody holds it: an
+// image the caller keeps never changes, and a recycled one has the same
+// values as a fresh build.
+TEST(TimeSurface, BuildNeverOverwritesAnImageSomeoneHolds) {
+  const StereoRig rig = test::SmallRig();
+  TimeSurface ts(rig, CameraSide::kLeft);
+  TimeSurface fresh(rig, CameraSide::kLeft);
+  EventStream s;
+  for (int i = 0; i < 300; ++i)
+    s.Append(static_cast<uint16_t>((i * 7) % 40), static_cast<uint16_t>((i * 11) % 30), i * 100 * kNsPerUs,
+             1);
+  ts.AddEvents(s.All());
+  fresh.AddEvents(s.All());
+  const auto kept = ts.Build(10 * kNsPerMs);
+  const std::vector<float> kept_values = kept->values();
+  const float* recycled_buffer = nullptr;
+  for (int k = 0; k < 6; ++k) {
+    const auto img = ts.Build((11 + k) * kNsPerMs);  // released at the end of each round
+    EXPECT_NE(img->values().data(), kept->values().data());
+    if (k == 0) {
+      recycled_buffer = img->values().data();
+    } else {
+      EXPECT_EQ(img->values().data(), recycled_buffer) << "a released image is reused";
+    }
+    EXPECT_EQ(img->t_ns(), (11 + k) * kNsPerMs);
+    TimeSurface other(rig, CameraSide::kLeft);
+    other.AddEvents(s.All());
+    EXPECT_EQ(img->values(), other.Build((11 + k) * kNsPerMs)->values());
+  }
+  EXPECT_EQ(kept->values(), kept_values);
+  EXPECT_EQ(kept->t_ns(), 10 * kNsPerMs);
+  EXPECT_EQ(kept->values(), fresh.Build(10 * kNsPerMs)->values());
+}
+
+}  // namespace
+}  // namespace evtrack
