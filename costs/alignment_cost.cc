@@ -6,7 +6,9 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <typeinfo>
 
 #include "costs/alignment_cost_internal.h"
 
@@ -375,35 +377,46 @@ namespace {
 
 // The hot loops of LinearizeAlignment, in structure of arrays, each a plain
 // loop the compiler vectorises (the reductions through `omp simd`,
-// -fopenmp-simd, no OpenMP runtime). Built for the x86-64 baseline and for
-// x86-64-v3 (AVX2), picked at run time; -ffp-contract=off keeps both clones'
-// bits the same (costs/CMakeLists.txt).
+// -fopenmp-simd, no OpenMP runtime). Built for the x86-64 baseline, x86-64-v3
+// (AVX2) and x86-64-v4 (AVX-512), picked at run time; -ffp-contract=off keeps
+// the clones' bits the same (costs/CMakeLists.txt).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define EVTRACK_LIN_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#define EVTRACK_LIN_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#define EVTRACK_LIN_INLINE __attribute__((always_inline)) inline
 #else
 #define EVTRACK_LIN_CLONES
+#define EVTRACK_LIN_INLINE inline
 #endif
 
 struct LinearizeScratch {
-  std::vector<double> px, py, pz, u, v, val, gu, gv, r, j[6], wh, wg, rho0;
-  std::vector<uint8_t> ok, interior;
-  std::vector<int32_t> base;
+  std::vector<double> px, py, pz, u, v, fu, fv, val, gu, gv, j[6], wh, wg, rho0, rho1, rho2, r;
+  std::vector<uint8_t> inb, ok, interior;
+  std::vector<int32_t> base, mask_idx;
   void Resize(size_t n) {
-    base.resize(n);
-    for (std::vector<double>* a : {&px, &py, &pz, &u, &v, &val, &gu, &gv, &r, &wh, &wg, &rho0}) a->resize(n);
+    for (std::vector<double>* a :
+         {&px, &py, &pz, &u, &v, &fu, &fv, &val, &gu, &gv, &wh, &wg, &rho0, &rho1, &rho2, &r})
+      a->resize(n);
     for (auto& a : j) a.resize(n);
-    ok.resize(n);
-    interior.resize(n);
+    for (std::vector<uint8_t>* a : {&inb, &ok, &interior}) a->resize(n);
+    base.resize(n);
+    mask_idx.resize(n);
   }
 };
 
-// p = R p_ref + t; pixel by core/projection.h's formula (same operation
-// order as ProjectRectified); ok = in front of the camera. u = v = 0 if not.
+// Per point: p = R p_ref + t; the pixel by core/projection.h's formula (same
+// operation order as ProjectRectified; u = v = 0 behind the camera); inb =
+// in front and inside [0, w-1] x [0, h-1] (TrackingImage::IsValid without
+// the mask), mask_idx = its nearest pixel (IsValid's rounding; 0 if not
+// inb); the bicubic cell: base index of the 4x4 taps and fractions, interior
+// = inb and TrackingImage::IsInterior (the others are sampled by Sample
+// afterwards; their cell is a dummy in-range one).
 EVTRACK_LIN_CLONES
-void TransformProject(const double* __restrict pref, int n, const double* Rm, const double* tv, double fx,
-                      double fy, double cx, double cy, double* __restrict px, double* __restrict py,
-                      double* __restrict pz, double* __restrict u, double* __restrict v,
-                      uint8_t* __restrict ok) {
+void ProjectCells(const double* __restrict pref, int n, const double* Rm, const double* tv, double fx,
+                  double fy, double cx, double cy, int w, int h, double* __restrict px, double* __restrict py,
+                  double* __restrict pz, double* __restrict u, double* __restrict v, double* __restrict fu,
+                  double* __restrict fv, int32_t* __restrict base, int32_t* __restrict mask_idx,
+                  uint8_t* __restrict inb, uint8_t* __restrict interior) {
+  const double wm1 = w - 1.0, hm1 = h - 1.0;
   for (int i = 0; i < n; ++i) {
     const double a = pref[3 * i], b = pref[3 * i + 1], c = pref[3 * i + 2];
     // Eigen's R * p (column-major R) + t, in its order of operations.
@@ -412,31 +425,42 @@ void TransformProject(const double* __restrict pref, int n, const double* Rm, co
     const double z = Rm[2] * a + Rm[5] * b + Rm[8] * c + tv[2];
     const bool front = z >= kMinDepth;
     const double iz = 1.0 / (front ? z : 1.0);
+    const double uu = front ? fx * x * iz + cx : 0.0;
+    const double vv = front ? fy * y * iz + cy : 0.0;
     px[i] = x;
     py[i] = y;
     pz[i] = z;
-    u[i] = front ? fx * x * iz + cx : 0.0;
-    v[i] = front ? fy * y * iz + cy : 0.0;
-    ok[i] = front ? 1 : 0;
+    u[i] = uu;
+    v[i] = vv;
+    const bool in = front && uu >= 0.0 && vv >= 0.0 && uu <= wm1 && vv <= hm1;
+    const double us = in ? uu : 0.0, vs = in ? vv : 0.0;  // no conversion of NaN / huge values
+    const int xi = static_cast<int>(us + 0.5), yi = static_cast<int>(vs + 0.5);
+    mask_idx[i] = yi * w + xi;
+    const double cu = std::floor(us), cv = std::floor(vs);
+    const int col = static_cast<int>(cu), row = static_cast<int>(cv);
+    const bool inter = in && col >= 1 && row >= 1 && col + 2 < w && row + 2 < h;
+    base[i] = inter ? (row - 1) * w + (col - 1) : 0;
+    fu[i] = inter ? us - cu : 0.0;
+    fv[i] = inter ? vs - cv : 0.0;
+    inb[i] = in ? 1 : 0;
+    interior[i] = inter ? 1 : 0;
   }
 }
 
-// Cell of every point: base index of its 4x4 taps and fractions; interior
-// = ok and TrackingImage::IsInterior (the others are sampled by Sample
-// afterwards; their cell here is a dummy in-range one).
-void Cells(const TrackingImage& image, int n, const double* __restrict u, const double* __restrict v,
-           const uint8_t* __restrict ok, int32_t* __restrict base, double* __restrict fu,
-           double* __restrict fv, uint8_t* __restrict interior) {
-  const int w = image.width();
+// ok = inb and the mask at the nearest pixel (a byte gather, branch-free);
+// returns the number of ok points, *border = those not interior.
+int MaskTest(int n, const uint8_t* __restrict mask, const int32_t* __restrict mask_idx,
+             const uint8_t* __restrict inb, const uint8_t* __restrict interior, uint8_t* __restrict ok,
+             int* border) {
+  int valid = 0, on_border = 0;
   for (int i = 0; i < n; ++i) {
-    const double cu = std::floor(u[i]), cv = std::floor(v[i]);
-    const int c = static_cast<int>(cu), r = static_cast<int>(cv);
-    const bool in = ok[i] && image.IsInterior(c, r);
-    base[i] = in ? (r - 1) * w + (c - 1) : 0;
-    fu[i] = in ? u[i] - cu : 0.0;
-    fv[i] = in ? v[i] - cv : 0.0;
-    interior[i] = in ? 1 : 0;
+    const uint8_t k = inb[i] & (mask[mask_idx[i]] != 0 ? 1 : 0);
+    ok[i] = k;
+    valid += k;
+    on_border += k & (interior[i] ^ 1);
   }
+  *border = on_border;
+  return valid;
 }
 
 // TrackingImage::SampleCell for every point.
@@ -453,31 +477,132 @@ void SampleCells(const float* __restrict values, int stride, int n, const int32_
   }
 }
 
-// Residual (clamped to 255; 255 and zero gradient if not ok) and canonical
-// Jacobian row [w, p x w], w = PullBackImageGradient's formula.
-EVTRACK_LIN_CLONES
-void ResidualRows(int n, double fx, double fy, const double* __restrict px, const double* __restrict py,
-                  const double* __restrict pz, const uint8_t* __restrict ok, const double* __restrict val,
-                  const double* __restrict gu, const double* __restrict gv, double* __restrict r,
-                  double* __restrict j0, double* __restrict j1, double* __restrict j2, double* __restrict j3,
-                  double* __restrict j4, double* __restrict j5) {
+// The robust loss of the residuals, by kind: none, Ceres' HuberLoss
+// (transcribed, bit for bit: HuberLoss::Evaluate in Ceres 2.1
+// internal/ceres/loss_function.cc; tests/costs check it against the virtual
+// call), or any other loss through its virtual Evaluate, called before the
+// rows (rho arrays).
+enum class LossKind { kNone, kHuber, kPrecomputed };
+
+// Huber's a from a ceres::HuberLoss (a_ and b_ = a * a are private):
+// rho'(s) = a / sqrt(s) above b, exact at s = 2^200 (sqrt = 2^100, a power of
+// two, for any a < 2^100).
+double HuberScale(const ceres::LossFunction& loss) {
+  double rho[3];
+  const double s = std::ldexp(1.0, 200);
+  loss.Evaluate(s, rho);
+  return rho[1] * std::ldexp(1.0, 100);
+}
+
+// Ceres' Corrector (internal::CorrectResidual's formula) or ESVO's scaling
+// for rho = loss(s), s = r^2: wh = j_scale^2 (on H), wg = j_scale r_scale r
+// (on g).
+EVTRACK_LIN_INLINE void RobustWeight(double s, double r, double p1, double p2, bool esvo, double* wh,
+                                     double* wg) {
+  const double sqrt_rho1 = std::sqrt(p1);
+  double r_scale = sqrt_rho1, j_scale = sqrt_rho1;
+  if (esvo) {
+    r_scale = std::sqrt(std::max(p1, 0.0));
+    j_scale = 1.0;
+  } else if (s != 0.0 && p2 > 0.0) {
+    const double alpha = 1.0 - std::sqrt(1.0 + 2.0 * s * p2 / p1);
+    r_scale = sqrt_rho1 / (1.0 - alpha);
+    j_scale = sqrt_rho1 * (1.0 - alpha);
+  }
+  *wh = j_scale * j_scale;
+  *wg = j_scale * (r_scale * r);
+}
+
+template <LossKind kKind>
+EVTRACK_LIN_INLINE double RowsBody(int n, double fx, double fy, const double* __restrict px,
+                                   const double* __restrict py, const double* __restrict pz,
+                                   const uint8_t* __restrict ok, const double* __restrict val,
+                                   const double* __restrict gu, const double* __restrict gv,
+                                   const double* __restrict rho0, const double* __restrict rho1,
+                                   const double* __restrict rho2, double huber_a, double huber_b, bool esvo,
+                                   double inlier_residual, double* __restrict r_out, double* __restrict j0,
+                                   double* __restrict j1, double* __restrict j2, double* __restrict j3,
+                                   double* __restrict j4, double* __restrict j5, double* __restrict wh,
+                                   double* __restrict wg, int* inliers_out) {
+  double cost = 0.0, inliers = 0.0;  // one reduction type: GCC vectorises the loop
+#pragma omp simd reduction(+ : cost, inliers)
   for (int i = 0; i < n; ++i) {
     const bool over = val[i] > kBlankResidual;
     const bool good = ok[i] != 0;
-    r[i] = good && !over ? val[i] : kBlankResidual;
+    const double r = good && !over ? val[i] : kBlankResidual;
     const double g_u = good && !over ? gu[i] : 0.0, g_v = good && !over ? gv[i] : 0.0;
-    const double x = px[i], y = py[i], z = good ? pz[i] : 1.0;
+    const double x = good ? px[i] : 0.0, y = good ? py[i] : 0.0, z = good ? pz[i] : 1.0;  // NaN-free rows
     const double iz = 1.0 / z;
     const double a = g_u * fx * iz, b = g_v * fy * iz;
     const double w0 = a, w1 = b, w2 = -(a * x + b * y) * iz;
+    r_out[i] = r;
     j0[i] = w0;
     j1[i] = w1;
     j2[i] = w2;
     j3[i] = y * w2 - z * w1;
     j4[i] = z * w0 - x * w2;
     j5[i] = x * w1 - y * w0;
+    inliers += good && std::abs(r) <= inlier_residual ? 1.0 : 0.0;
+    const double s = r * r;
+    double p0 = s, p1 = 1.0, p2 = 0.0;
+    if constexpr (kKind == LossKind::kHuber) {
+      const double sr = std::sqrt(s);
+      const bool outlier = s > huber_b;
+      p0 = outlier ? 2.0 * huber_a * sr - huber_b : s;
+      p1 = outlier ? std::max(std::numeric_limits<double>::min(), huber_a / sr) : 1.0;
+      p2 = outlier ? -p1 / (2.0 * s) : 0.0;
+    } else if constexpr (kKind == LossKind::kPrecomputed) {
+      p0 = rho0[i];
+      p1 = rho1[i];
+      p2 = rho2[i];
+    }
+    if constexpr (kKind == LossKind::kNone) {
+      wh[i] = 1.0;
+      wg[i] = r;
+      cost += 0.5 * s;
+    } else if constexpr (kKind == LossKind::kHuber) {
+      // Huber's rho'' <= 0: the corrector is sqrt(rho') on residual and row
+      // (RobustWeight's first case, without the other one's square roots).
+      const double sqrt_rho1 = std::sqrt(p1);
+      const double r_scale = sqrt_rho1, j_scale = esvo ? 1.0 : sqrt_rho1;
+      wh[i] = j_scale * j_scale;
+      wg[i] = j_scale * (r_scale * r);
+      cost += 0.5 * p0;
+    } else {
+      RobustWeight(s, r, p1, p2, esvo, &wh[i], &wg[i]);
+      cost += 0.5 * p0;
+    }
   }
+  *inliers_out = static_cast<int>(inliers);
+  return cost;
 }
+
+#define EVTRACK_ROWS_ARGS                                                                                    \
+  int n, double fx, double fy, const double *__restrict px, const double *__restrict py,                     \
+      const double *__restrict pz, const uint8_t *__restrict ok, const double *__restrict val,               \
+      const double *__restrict gu, const double *__restrict gv, const double *__restrict rho0,               \
+      const double *__restrict rho1, const double *__restrict rho2, double huber_a, double huber_b,          \
+      bool esvo, double inlier_residual, double *__restrict r, double *__restrict j0, double *__restrict j1, \
+      double *__restrict j2, double *__restrict j3, double *__restrict j4, double *__restrict j5,            \
+      double *__restrict wh, double *__restrict wg, int *inliers
+#define EVTRACK_ROWS_CALL(kind)                                                                           \
+  return RowsBody<kind>(n, fx, fy, px, py, pz, ok, val, gu, gv, rho0, rho1, rho2, huber_a, huber_b, esvo, \
+                        inlier_residual, r, j0, j1, j2, j3, j4, j5, wh, wg, inliers);
+
+// Residual of every point (clamped to 255; 255 and zero gradient if not
+// ok), its canonical Jacobian row [w, p x w] (w = PullBackImageGradient's
+// formula), the weights of the normal equations from rho = loss(r^2)
+// (Ceres' Corrector, internal::CorrectResidual's formula, or ESVO's
+// scaling: wh = j_scale^2 on H, wg = j_scale r_scale r on g) and the inlier
+// count (ok and |r| <= inlier_residual); returns the cost sum 0.5 rho. One
+// clone set per loss kind.
+EVTRACK_LIN_CLONES double RowsPlain(EVTRACK_ROWS_ARGS){EVTRACK_ROWS_CALL(LossKind::kNone)} EVTRACK_LIN_CLONES
+    double RowsHuber(EVTRACK_ROWS_ARGS){EVTRACK_ROWS_CALL(LossKind::kHuber)} EVTRACK_LIN_CLONES
+    double RowsPrecomputed(EVTRACK_ROWS_ARGS) {
+  EVTRACK_ROWS_CALL(LossKind::kPrecomputed)
+}
+#undef EVTRACK_ROWS_ARGS
+#undef EVTRACK_ROWS_CALL
 
 // h (upper triangle, 21, row-major) += sum_i wh_i J_i J_i^T and g += sum_i
 // wg_i J_i over [b, e); wh = null: weights 1, no g.
@@ -526,46 +651,6 @@ void AccumulateNormal(const double* __restrict j0, const double* __restrict j1, 
   }
 }
 
-// Per-point weights of the normal equations from rho = loss(r^2): Ceres'
-// Corrector (internal::CorrectResidual's formula) or ESVO's scaling. H gets
-// wh = j_scale^2, g gets wg = j_scale * r_scale * r; returns the cost.
-EVTRACK_LIN_CLONES
-double RobustWeights(int n, const double* __restrict r, const double* __restrict rho0,
-                     const double* __restrict rho1, const double* __restrict rho2, bool esvo,
-                     double* __restrict wh, double* __restrict wg) {
-  double cost = 0.0;
-#pragma omp simd reduction(+ : cost)
-  for (int i = 0; i < n; ++i) {
-    const double s = r[i] * r[i];
-    const double sqrt_rho1 = std::sqrt(rho1[i]);
-    double r_scale = sqrt_rho1, j_scale = sqrt_rho1;
-    if (esvo) {
-      r_scale = std::sqrt(std::max(rho1[i], 0.0));
-      j_scale = 1.0;
-    } else if (s != 0.0 && rho2[i] > 0.0) {
-      const double alpha = 1.0 - std::sqrt(1.0 + 2.0 * s * rho2[i] / rho1[i]);
-      r_scale = sqrt_rho1 / (1.0 - alpha);
-      j_scale = sqrt_rho1 * (1.0 - alpha);
-    }
-    wh[i] = j_scale * j_scale;
-    wg[i] = j_scale * (r_scale * r[i]);
-    cost += 0.5 * rho0[i];
-  }
-  return cost;
-}
-
-EVTRACK_LIN_CLONES
-double PlainWeights(int n, const double* __restrict r, double* __restrict wh, double* __restrict wg) {
-  double cost = 0.0;
-#pragma omp simd reduction(+ : cost)
-  for (int i = 0; i < n; ++i) {
-    wh[i] = 1.0;
-    wg[i] = r[i];
-    cost += 0.5 * r[i] * r[i];
-  }
-  return cost;
-}
-
 }  // namespace
 
 void LinearizeAlignment(const TrackingImage& image, const PinholeCamera& cam,
@@ -579,51 +664,56 @@ void LinearizeAlignment(const TrackingImage& image, const PinholeCamera& cam,
   const Eigen::Vector3d t = T.translation();
   const bool normal = options.normal;
   const int bs = normal ? options.canonical_batch_size : 0;
+  const int w = image.width();
   static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "packed Vector3d");
   // points_ref may be null when n == 0 (an empty vector's data()).
-  TransformProject(n > 0 ? points_ref->data() : nullptr, n, R.data(), t.data(), cam.fx, cam.fy, cam.cx,
-                   cam.cy, sc.px.data(), sc.py.data(), sc.pz.data(), sc.u.data(), sc.v.data(), sc.ok.data());
-  int valid = 0;
-  for (int i = 0; i < n; ++i) {
-    if (sc.ok[i] && !image.IsValid(sc.u[i], sc.v[i])) sc.ok[i] = 0;
-    valid += sc.ok[i];
-  }
-  // Fractions in wh / wg (scratch until the weights).
-  Cells(image, n, sc.u.data(), sc.v.data(), sc.ok.data(), sc.base.data(), sc.wh.data(), sc.wg.data(),
-        sc.interior.data());
-  SampleCells(image.values().data(), image.width(), n, sc.base.data(), sc.wh.data(), sc.wg.data(),
-              sc.val.data(), sc.gu.data(), sc.gv.data());
-  for (int i = 0; i < n; ++i) {  // the 4x4 neighbourhood crosses the border: Ceres' clamped interpolator
-    if (sc.ok[i] && !sc.interior[i]) image.Sample(sc.u[i], sc.v[i], &sc.val[i], &sc.gu[i], &sc.gv[i]);
+  ProjectCells(n > 0 ? points_ref->data() : nullptr, n, R.data(), t.data(), cam.fx, cam.fy, cam.cx, cam.cy, w,
+               image.height(), sc.px.data(), sc.py.data(), sc.pz.data(), sc.u.data(), sc.v.data(),
+               sc.fu.data(), sc.fv.data(), sc.base.data(), sc.mask_idx.data(), sc.inb.data(),
+               sc.interior.data());
+  int border = 0;
+  const int valid = MaskTest(n, image.valid().data(), sc.mask_idx.data(), sc.inb.data(), sc.interior.data(),
+                             sc.ok.data(), &border);
+  SampleCells(image.values().data(), w, n, sc.base.data(), sc.fu.data(), sc.fv.data(), sc.val.data(),
+              sc.gu.data(), sc.gv.data());
+  if (border > 0) {
+    for (int i = 0; i < n; ++i) {  // the 4x4 neighbourhood crosses the border: Ceres' clamped interpolator
+      if (sc.ok[i] && !sc.interior[i]) image.Sample(sc.u[i], sc.v[i], &sc.val[i], &sc.gu[i], &sc.gv[i]);
+    }
   }
   double* const j[6] = {sc.j[0].data(), sc.j[1].data(), sc.j[2].data(),
                         sc.j[3].data(), sc.j[4].data(), sc.j[5].data()};
-  ResidualRows(n, cam.fx, cam.fy, sc.px.data(), sc.py.data(), sc.pz.data(), sc.ok.data(), sc.val.data(),
-               sc.gu.data(), sc.gv.data(), sc.r.data(), j[0], j[1], j[2], j[3], j[4], j[5]);
-  out->points_inlier = -1;
-  if (options.inlier_residual >= 0.0) {
-    int inliers = 0;
-    for (int i = 0; i < n; ++i) inliers += sc.ok[i] && std::abs(sc.r[i]) <= options.inlier_residual ? 1 : 0;
-    out->points_inlier = inliers;
-  }
-  double cost;
-  if (loss == nullptr) {
-    cost = PlainWeights(n, sc.r.data(), sc.wh.data(), sc.wg.data());
-  } else {
-    // rho in gu / gv / val (no longer needed).
-    double* rho0 = sc.rho0.data();
-    double* rho1 = sc.gu.data();
-    double* rho2 = sc.gv.data();
-    for (int i = 0; i < n; ++i) {
+  // The loss by kind: Ceres' HuberLoss itself (not a subclass) inline,
+  // any other through its virtual Evaluate first.
+  const double inlier_residual =
+      options.inlier_residual >= 0.0 ? options.inlier_residual : -std::numeric_limits<double>::infinity();
+  double huber_a = 0.0, huber_b = 0.0;
+  LossKind kind = LossKind::kNone;
+  if (loss != nullptr && typeid(*loss) == typeid(ceres::HuberLoss)) {
+    kind = LossKind::kHuber;
+    huber_a = HuberScale(*loss);
+    huber_b = huber_a * huber_a;
+  } else if (loss != nullptr) {
+    kind = LossKind::kPrecomputed;
+    for (int i = 0; i < n; ++i) {  // the residual as RowAndWeights forms it
+      const bool over = sc.val[i] > kBlankResidual;
+      const double r = sc.ok[i] && !over ? sc.val[i] : kBlankResidual;
       double rho[3];
-      loss->Evaluate(sc.r[i] * sc.r[i], rho);
-      rho0[i] = rho[0];
-      rho1[i] = rho[1];
-      rho2[i] = rho[2];
+      loss->Evaluate(r * r, rho);
+      sc.rho0[i] = rho[0];
+      sc.rho1[i] = rho[1];
+      sc.rho2[i] = rho[2];
     }
-    cost =
-        RobustWeights(n, sc.r.data(), rho0, rho1, rho2, options.esvo_weighting, sc.wh.data(), sc.wg.data());
   }
+  int inliers = 0;
+  auto* const rows = kind == LossKind::kNone    ? &RowsPlain
+                     : kind == LossKind::kHuber ? &RowsHuber
+                                                : &RowsPrecomputed;
+  const double cost = rows(
+      n, cam.fx, cam.fy, sc.px.data(), sc.py.data(), sc.pz.data(), sc.ok.data(), sc.val.data(), sc.gu.data(),
+      sc.gv.data(), sc.rho0.data(), sc.rho1.data(), sc.rho2.data(), huber_a, huber_b, options.esvo_weighting,
+      inlier_residual, sc.r.data(), j[0], j[1], j[2], j[3], j[4], j[5], sc.wh.data(), sc.wg.data(), &inliers);
+  out->points_inlier = options.inlier_residual >= 0.0 ? inliers : -1;
   out->cost = cost;
   out->points_valid = valid;
   out->H_canonical_batches.clear();
