@@ -72,7 +72,11 @@ Status GtMapBuilder::Refresh(int64_t t_ns, const EventStream& recent_left, SemiD
     if (h < 255) ++h;
   }
   const SE3 T_world_rect = T_world_raw * rig_.T_rect_raw_left().inverse();
-  std::vector<MapPoint> pts;
+  size_t hit_pixels = 0;  // an upper bound of the points: no regrowth
+  for (const uint8_t h : hit_) hit_pixels += h >= options_.min_events_per_pixel ? 1 : 0;
+  std::vector<MapPoint>& pts = spare_;
+  pts.clear();
+  pts.reserve(hit_pixels);
   for (int y = 0; y < H; ++y) {
     for (int x = 0; x < W; ++x) {
       const size_t k = static_cast<size_t>(y) * W + x;
@@ -92,7 +96,7 @@ Status GtMapBuilder::Refresh(int64_t t_ns, const EventStream& recent_left, SemiD
         std::to_string(info->candidates) + " points < min_points " + std::to_string(options_.min_points);
     return Status::Ok();
   }
-  map->points = std::move(pts);
+  std::swap(map->points, pts);  // the old points' memory is the next refresh's
   map->T_world_ref = T_world_rect;
   map->t_ns = t_depth;
   info->replaced = true;

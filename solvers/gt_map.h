@@ -77,6 +77,9 @@ class GtMapBuilder {
   std::vector<Eigen::Vector2f> lut_;  // raw left pixel -> rectified (empty if events are rectified)
   std::vector<float> depth_buf_;
   std::vector<uint8_t> hit_;
+  // The points of the map before the last replacement, whose memory the next
+  // refresh refills (no allocation or page faults once warm).
+  std::vector<MapPoint> spare_;
 };
 
 }  // namespace evtrack
