@@ -4,7 +4,6 @@
 // inside; each loss kind (none, Ceres' HuberLoss inline, any other loss
 // through its virtual Evaluate) against the Ceres problem of the same points.
 #include <ceres/loss_function.h>
-#include <ceres/problem.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +13,7 @@
 
 #include "costs/alignment_cost.h"
 #include "costs/robust_loss.h"
+#include "tests/costs/ceres_normal_equations.h"
 #include "tests/costs/synthetic_scene.h"
 
 namespace evtrack {
@@ -99,29 +99,20 @@ TEST(LinearizeAlignment, EqualsTheCeresProblemOnBorderMaskAndInvalidPoints) {
       const auto loss = CreateLoss(loss_name, std::string(loss_name) == "tukey" ? 250.0 : 80.0);
       std::vector<double> x(param->ambient_size());
       param->FromPose(s.T, x.data());
-      ceres::Problem problem(AlignmentProblemOptions());
-      AlignmentCostOptions co;
-      co.points_per_block = 1;  // Ceres applies the loss itself
-      AddAlignmentResiduals(*s.image, s.cam, s.pts, *param, loss.get(), co, x.data(), &problem);
-      double cost;
-      std::vector<double> g;
-      ceres::CRSMatrix J;
-      problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, &g, &J);
-      Eigen::MatrixXd Jd = Eigen::MatrixXd::Zero(J.num_rows, J.num_cols);
-      for (int r = 0; r < J.num_rows; ++r)
-        for (int k = J.rows[r]; k < J.rows[r + 1]; ++k) Jd(r, J.cols[k]) = J.values[k];
-      const Matrix6d JtJ = Jd.transpose() * Jd;
+      const testing::CeresNormalEquations c =
+          testing::CeresAlignmentNormalEquations(*s.image, s.cam, s.pts, *param, loss.get(), x);
       LinearizeOptions o;
       o.inlier_residual = 100.0;
       AlignmentNormalEquations ne;
       LinearizeAlignment(*s.image, s.cam, s.pts.data(), static_cast<int>(s.pts.size()), *param, loss.get(),
                          x.data(), o, &ne);
       const std::string what = std::string(loss_name) + " " + param_name;
-      EXPECT_NEAR(ne.cost, cost, 1e-10 * cost) << what;
-      EXPECT_EQ(ne.cost, AlignmentCost(*s.image, s.cam, s.pts, s.T, loss.get())) << what;
-      ASSERT_GT(JtJ.norm(), 0.0) << what;
-      EXPECT_LT((ne.JtJ - JtJ).norm(), 1e-9 * JtJ.norm()) << what;
-      EXPECT_LT((ne.Jtr - Eigen::Map<const Vector6d>(g.data())).norm(), 1e-9 * ne.Jtr.norm()) << what;
+      EXPECT_NEAR(ne.cost, c.cost, 1e-10 * c.cost) << what;
+      const double scalar_cost = AlignmentCost(*s.image, s.cam, s.pts, s.T, loss.get());  // summed in order
+      EXPECT_NEAR(ne.cost, scalar_cost, 1e-12 * scalar_cost) << what;
+      ASSERT_GT(c.JtJ.norm(), 0.0) << what;
+      EXPECT_LT((ne.JtJ - c.JtJ).norm(), 1e-9 * c.JtJ.norm()) << what;
+      EXPECT_LT((ne.Jtr - c.g).norm(), 1e-9 * ne.Jtr.norm()) << what;
       EXPECT_EQ(ne.points_valid, n_valid) << what;
       Eigen::VectorXd r;
       EvaluateAlignment(*s.image, s.cam, s.pts, s.T, &r, nullptr, nullptr);

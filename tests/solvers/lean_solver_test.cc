@@ -16,6 +16,7 @@
 #include "solvers/degeneracy.h"
 #include "solvers/pipeline.h"
 #include "solvers/tracker.h"
+#include "tests/costs/ceres_normal_equations.h"
 #include "tests/solvers/synthetic_scene.h"
 
 namespace evtrack {
@@ -94,23 +95,13 @@ TEST(LeanSolver, NormalEquationsAreCeresJacobianProducts) {
     const auto loss = CreateLoss("huber", 50.0);
     std::vector<double> x(param->ambient_size());
     param->FromPose(s.T_init, x.data());
-    ceres::Problem problem(AlignmentProblemOptions());
-    AlignmentCostOptions co;
-    co.points_per_block = 1;  // Ceres applies the loss itself
-    AddAlignmentResiduals(*s.img, s.cam, s.pts, *param, loss.get(), co, x.data(), &problem);
-    double cost;
-    std::vector<double> g;
-    ceres::CRSMatrix J;
-    problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, &g, &J);
-    Eigen::MatrixXd Jd = Eigen::MatrixXd::Zero(J.num_rows, J.num_cols);
-    for (int r = 0; r < J.num_rows; ++r)
-      for (int k = J.rows[r]; k < J.rows[r + 1]; ++k) Jd(r, J.cols[k]) = J.values[k];
-    const Matrix6d JtJ = Jd.transpose() * Jd;
+    const testing::CeresNormalEquations c =
+        testing::CeresAlignmentNormalEquations(*s.img, s.cam, s.pts, *param, loss.get(), x);
     AlignmentNormalEquations ne;
     LinearizeAlignment(*s.img, s.cam, s.pts, *param, loss.get(), x.data(), true, 0, &ne);
-    EXPECT_NEAR(ne.cost, cost, 1e-9 * cost) << name;
-    EXPECT_LT((ne.JtJ - JtJ).norm(), 1e-8 * JtJ.norm()) << name;
-    EXPECT_LT((ne.Jtr - Eigen::Map<const Vector6d>(g.data())).norm(), 1e-8 * ne.Jtr.norm()) << name;
+    EXPECT_NEAR(ne.cost, c.cost, 1e-9 * c.cost) << name;
+    EXPECT_LT((ne.JtJ - c.JtJ).norm(), 1e-8 * c.JtJ.norm()) << name;
+    EXPECT_LT((ne.Jtr - c.g).norm(), 1e-8 * ne.Jtr.norm()) << name;
   }
 }
 
