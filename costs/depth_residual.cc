@@ -56,6 +56,7 @@ DepthResidual::DepthResidual(const TrackingImage& left, const TrackingImage& rig
   set_num_residuals(options.size());
   mutable_parameter_block_sizes()->push_back(1);
   scratch_.resize(2 * options.size());
+  patch_.resize(6 * options.size() + 2 * options.patch_x * (options.patch_y + 3));
 }
 
 bool DepthResidual::Warp(double rho, Eigen::Vector2d* x1, Eigen::Vector2d* x2, Eigen::Vector2d* dx1,
@@ -91,17 +92,37 @@ bool DepthResidual::Raw(double rho, double* r, double* dr_drho) const {
       for (int i = 0; i < n; ++i) dr_drho[i] = 0.0;
     return false;
   }
-  const int hx = (options_.patch_x - 1) / 2, hy = (options_.patch_y - 1) / 2;
-  int i = 0;
-  for (int dy = -hy; dy <= hy; ++dy) {
-    for (int dx = -hx; dx <= hx; ++dx, ++i) {
-      double a, ax, ay, b, bx, by;
-      left_.Sample(x1.x() + dx, x1.y() + dy, &a, dr_drho ? &ax : nullptr, dr_drho ? &ay : nullptr);
-      right_.Sample(x2.x() + dx, x2.y() + dy, &b, dr_drho ? &bx : nullptr, dr_drho ? &by : nullptr);
-      r[i] = a - b;
-      if (dr_drho) dr_drho[i] = ax * dx1.x() + ay * dx1.y() - bx * dx2.x() - by * dx2.y();
+  const int px = options_.patch_x, py = options_.patch_y;
+  const int hx = (px - 1) / 2, hy = (py - 1) / 2;
+  // The patch's samples share one sub-pixel fraction: interpolate each
+  // patch at once (TrackingImage::SamplePatch) where its 4x4 supports lie
+  // inside the image, else point by point (Sample's border path).
+  double* a = patch_.data();
+  double* ax = a + n;
+  double* ay = ax + n;
+  double* b = ay + n;
+  double* bx = b + n;
+  double* by = bx + n;
+  double* scratch = by + n;
+  auto sample = [&](const TrackingImage& img, const Eigen::Vector2d& x, double* v, double* vx, double* vy) {
+    const int c = static_cast<int>(std::floor(x.x())), rr = static_cast<int>(std::floor(x.y()));
+    if (img.IsInterior(c - hx, rr - hy) && img.IsInterior(c + hx, rr + hy)) {
+      TrackingImage::SamplePatch(img.values().data(), (rr - hy - 1) * img.width() + (c - hx - 1), img.width(),
+                                 px, py, x.x() - c, x.y() - rr, scratch, v, dr_drho ? vx : nullptr,
+                                 dr_drho ? vy : nullptr);
+      return;
     }
-  }
+    int i = 0;
+    for (int dy = -hy; dy <= hy; ++dy)
+      for (int dx = -hx; dx <= hx; ++dx, ++i)
+        img.Sample(x.x() + dx, x.y() + dy, &v[i], dr_drho ? &vx[i] : nullptr, dr_drho ? &vy[i] : nullptr);
+  };
+  sample(left_, x1, a, ax, ay);
+  sample(right_, x2, b, bx, by);
+  for (int i = 0; i < n; ++i) r[i] = a[i] - b[i];
+  if (dr_drho)
+    for (int i = 0; i < n; ++i)
+      dr_drho[i] = ax[i] * dx1.x() + ay[i] * dx1.y() - bx[i] * dx2.x() - by[i] * dx2.y();
   return true;
 }
 

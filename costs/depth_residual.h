@@ -15,7 +15,8 @@
 // The raw residual of patch offset (dx, dy), dx in [-(patch_x-1)/2, ..],
 //   r = TS_left(x1 + (dx, dy)) - TS_right(x2 + (dx, dy))
 // samples both POSITIVE time surfaces (0..255) with the project's bicubic
-// sampler (TrackingImage), so d r / d rho is exact.
+// sampler (TrackingImage; a whole patch at once with SamplePatch where its
+// support lies inside the image), so d r / d rho is exact.
 //
 // Student-t weighting (ESVO: nu = 2.1897, initial scale 16.6397): the scale is
 // re-estimated on the patch's raw residuals by the fixed point
@@ -85,6 +86,7 @@ class DepthResidual : public ceres::CostFunction {
   Eigen::Vector3d m_view_;  // K^-1 [x_view; 1]
   DepthResidualOptions options_;
   mutable std::vector<double> scratch_;
+  mutable std::vector<double> patch_;  // both patches' samples and SamplePatch's scratch
 };
 
 }  // namespace evtrack

@@ -99,6 +99,32 @@ class TrackingImage {
     Hermite(f[0], f[1], f[2], f[3], fy, value, dvalue_dy);
     if (dvalue_dx != nullptr) Hermite(df[0], df[1], df[2], df[3], fy, dvalue_dx, nullptr);
   }
+  // A patch of nx x ny samples on a raw grid at integer offsets from one cell:
+  // sample (i, j) is SampleCell(values, base + j * stride + i, stride, fx, fy)
+  // (value[j * nx + i], row-major; derivatives may be null), the same bits,
+  // but each row's 1-D interpolation is computed once for the ny + 3 rows
+  // instead of 4 times. scratch: 2 * nx * (ny + 3) doubles.
+  static void SamplePatch(const float* values, int base, int stride, int nx, int ny, double fx, double fy,
+                          double* scratch, double* value, double* dvalue_dx, double* dvalue_dy) {
+    double* h = scratch;                   // (ny + 3) x nx: 1-D values along x
+    double* dh = scratch + nx * (ny + 3);  // their d/dx
+    for (int k = 0; k < ny + 3; ++k) {
+      const float* row = values + base + k * stride;
+      for (int i = 0; i < nx; ++i)
+        Hermite(row[i], row[i + 1], row[i + 2], row[i + 3], fx, &h[k * nx + i], &dh[k * nx + i]);
+    }
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        const double* c = h + j * nx + i;
+        double* dy = dvalue_dy != nullptr ? &dvalue_dy[j * nx + i] : nullptr;
+        Hermite(c[0], c[nx], c[2 * nx], c[3 * nx], fy, &value[j * nx + i], dy);
+        if (dvalue_dx != nullptr) {
+          const double* d = dh + j * nx + i;
+          Hermite(d[0], d[nx], d[2 * nx], d[3 * nx], fy, &dvalue_dx[j * nx + i], nullptr);
+        }
+      }
+    }
+  }
   // Ceres' BiCubicInterpolator on the same grid (the reference of Sample).
   void SampleCeres(double x, double y, double* value, double* dvalue_dx, double* dvalue_dy) const {
     double dx, dy;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace evtrack {
 
@@ -148,55 +149,112 @@ void DepthFrame::Clean(double max_variance, int min_age, double inv_min, double 
 }
 
 void DepthFrame::Regularize(int radius, int min_neighbours, int min_close) {
-  // Structure of arrays, sigma computed once per point (not per pair).
+  // Pass 1, per point: its neighbours in the window (scan order) and those
+  // compatible with it, read from pixel grids (empty pixel: mean NaN, never
+  // compatible) without branches. Pass 2: ESVO's chain over the compatible
+  // neighbours, kLanes points at a time in lockstep, so that the dependent
+  // divisions of independent chains overlap. Each chain's arithmetic is the
+  // sequential one: the result does not depend on the grouping.
   const size_t n = points_.size();
-  std::vector<double> mean(n), s2(n), nu(n), sigma(n);
-  for (size_t i = 0; i < n; ++i) {
-    mean[i] = points_[i].belief.mean;
-    s2[i] = points_[i].belief.scale2;
-    nu[i] = points_[i].belief.nu;
-    sigma[i] = std::sqrt(points_[i].variance());
-  }
-  std::vector<DepthEstimate> out;
-  out.reserve(n);
-  std::vector<int32_t> close;
+  const int W = cam_.width, H = cam_.height;
+  const double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> mean(n), s2(n), nu(n);
+  std::vector<double> grid_mean(static_cast<size_t>(W) * H, kNaN),
+      grid_2sigma(static_cast<size_t>(W) * H, 0.0);
+  std::vector<int32_t> col(n), row(n);
   for (size_t i = 0; i < n; ++i) {
     const DepthEstimate& e = points_[i];
-    const int col = static_cast<int>(std::lround(e.x.x())), row = static_cast<int>(std::lround(e.x.y()));
-    const int c0 = std::max(0, col - radius), c1 = std::min(cam_.width - 1, col + radius);
-    const double mu = mean[i], two_sigma = 2.0 * sigma[i];
-    int neighbours = 0;
-    close.clear();
-    for (int r = std::max(0, row - radius); r <= std::min(cam_.height - 1, row + radius); ++r) {
-      const int32_t* idx = &index_[static_cast<size_t>(r) * cam_.width];
+    mean[i] = e.belief.mean;
+    s2[i] = e.belief.scale2;
+    nu[i] = e.belief.nu;
+    col[i] = static_cast<int32_t>(std::lround(e.x.x()));
+    row[i] = static_cast<int32_t>(std::lround(e.x.y()));
+    const size_t px = static_cast<size_t>(row[i]) * W + col[i];
+    grid_mean[px] = mean[i];
+    grid_2sigma[px] = 2.0 * std::sqrt(e.variance());
+  }
+  // Points in raster order (cache-friendly windows; the order does not
+  // change any point's result). Their close lists, concatenated in that
+  // order: close[begin[q] .. begin[q + 1]) for the q-th kept point kept[q].
+  std::vector<int32_t> close, kept;
+  close.reserve(n * 16);
+  kept.reserve(n);
+  std::vector<size_t> begin;
+  begin.reserve(n + 1);
+  const int side = 2 * radius + 1;
+  std::vector<int32_t> buf(static_cast<size_t>(side) * side);
+  for (size_t p = 0; p < index_.size(); ++p) {
+    const int32_t i = index_[p];
+    if (i < 0) continue;
+    const int c0 = std::max(0, col[i] - radius), c1 = std::min(W - 1, col[i] + radius);
+    const double mu = mean[i], two_sigma = grid_2sigma[p];
+    int neighbours = 0, m = 0;
+    for (int r = std::max(0, row[i] - radius); r <= std::min(H - 1, row[i] + radius); ++r) {
+      const size_t o = static_cast<size_t>(r) * W;
+      const int32_t* idx = &index_[o];
+      const double* gm = &grid_mean[o];
+      const double* g2s = &grid_2sigma[o];
       for (int c = c0; c <= c1; ++c) {
-        const int32_t k = idx[c];
-        if (k < 0) continue;
-        ++neighbours;
-        const double d = std::abs(mu - mean[k]);
-        if (d < two_sigma || d < 2.0 * sigma[k]) close.push_back(k);
+        neighbours += idx[c] >= 0;
+        const double d = std::abs(mu - gm[c]);
+        buf[m] = idx[c];
+        m += (d < two_sigma) | (d < g2s[c]);
       }
     }
-    if (neighbours <= min_neighbours || static_cast<int>(close.size()) <= min_close) continue;
+    if (neighbours <= min_neighbours || m <= min_close) continue;
+    kept.push_back(i);
+    begin.push_back(close.size());
+    close.insert(close.end(), buf.begin(), buf.begin() + m);
+  }
+  begin.push_back(close.size());
+
+  std::vector<double> reg_mean(n);
+  std::vector<uint8_t> keep(n, 0);
+  constexpr int kLanes = 8;
+  const size_t nk = kept.size();
+  for (size_t q0 = 0; q0 < nk; q0 += kLanes) {
+    const int L = static_cast<int>(std::min<size_t>(kLanes, nk - q0));
+    double mu_p[kLanes], s2_p[kLanes], nu_p[kLanes], inv_nu1[kLanes];
+    size_t len[kLanes], max_len = 0;
+    for (int l = 0; l < L; ++l) {
+      const int32_t k = close[begin[q0 + l]];
+      mu_p[l] = mean[k];
+      s2_p[l] = s2[k];
+      nu_p[l] = nu[k];
+      inv_nu1[l] = 1.0 / (nu_p[l] + 1.0);
+      len[l] = begin[q0 + l + 1] - begin[q0 + l];
+      max_len = std::max(max_len, len[l]);
+    }
     // ESVO's chain over the close neighbours (in scan order): the Student-t
     // update of FuseStudentT but with nu = min(nu_prior, nu_obs), no + 1.
     // One division per step on the dependent chain (1 / (nu + 1) changes
     // only with nu).
-    double mu_p = mean[close[0]], s2_p = s2[close[0]], nu_p = nu[close[0]];
-    double inv_nu1 = 1.0 / (nu_p + 1.0);
-    for (size_t j = 1; j < close.size(); ++j) {
-      const int32_t k = close[j];
-      if (nu[k] < nu_p) {
-        nu_p = nu[k];
-        inv_nu1 = 1.0 / (nu_p + 1.0);
+    for (size_t j = 1; j < max_len; ++j) {
+      for (int l = 0; l < L; ++l) {
+        if (j >= len[l]) continue;
+        const int32_t k = close[begin[q0 + l] + j];
+        if (nu[k] < nu_p[l]) {
+          nu_p[l] = nu[k];
+          inv_nu1[l] = 1.0 / (nu_p[l] + 1.0);
+        }
+        const double inv_s = 1.0 / (s2_p[l] + s2[k]), d = mu_p[l] - mean[k];
+        const double mu_new = (s2[k] * mu_p[l] + s2_p[l] * mean[k]) * inv_s;
+        s2_p[l] = (nu_p[l] + d * d * inv_s) * inv_nu1[l] * (s2_p[l] * s2[k]) * inv_s;
+        mu_p[l] = mu_new;
       }
-      const double inv_s = 1.0 / (s2_p + s2[k]), d = mu_p - mean[k];
-      const double mu_new = (s2[k] * mu_p + s2_p * mean[k]) * inv_s;
-      s2_p = (nu_p + d * d * inv_s) * inv_nu1 * (s2_p * s2[k]) * inv_s;
-      mu_p = mu_new;
     }
-    DepthEstimate reg = e;
-    reg.belief.mean = mu_p;  // only the mean is regularised (as ESVO)
+    for (int l = 0; l < L; ++l) {
+      reg_mean[kept[q0 + l]] = mu_p[l];
+      keep[kept[q0 + l]] = 1;
+    }
+  }
+
+  std::vector<DepthEstimate> out;
+  out.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    if (!keep[i]) continue;
+    DepthEstimate reg = points_[i];
+    reg.belief.mean = reg_mean[i];  // only the mean is regularised (as ESVO)
     out.push_back(reg);
   }
   std::fill(index_.begin(), index_.end(), -1);

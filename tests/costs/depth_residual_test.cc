@@ -58,6 +58,36 @@ TEST(DepthResidual, WarpAtIdentityShiftsTheRightPatchByTheDisparity) {
   }
 }
 
+// Raw samples each patch at once (TrackingImage::SamplePatch) inside the
+// image and point by point at its borders: both agree with sampling every
+// patch point with TrackingImage::Sample.
+TEST(DepthResidual, RawEqualsPointwiseSamplingInsideAndAtTheBorder) {
+  auto L = Image(0), R = Image(9.0);
+  const PinholeCamera cam = Cam();
+  const SE3 T_cur_view(ExpSO3(Eigen::Vector3d(0.0, 0.01, 0.0)), Eigen::Vector3d(0.01, 0.0, 0.0));
+  const DepthResidualOptions o;
+  const int hx = (o.patch_x - 1) / 2, hy = (o.patch_y - 1) / 2;
+  // Patch centres: well inside, and one pixel from the top border (the 4x4
+  // support of the top row leaves the image: the pointwise path).
+  for (const Eigen::Vector2d& x : {Eigen::Vector2d(55.4, 38.7), Eigen::Vector2d(60.3, hy + 0.4)}) {
+    DepthResidual c(*L, *R, cam, 0.2, T_cur_view, x, o);
+    const double rho = 0.43;
+    Eigen::Vector2d x1, x2, d1, d2;
+    ASSERT_TRUE(c.Warp(rho, &x1, &x2, &d1, &d2));
+    std::vector<double> r(c.size()), J(c.size());
+    ASSERT_TRUE(c.Raw(rho, r.data(), J.data()));
+    int i = 0;
+    for (int dy = -hy; dy <= hy; ++dy)
+      for (int dx = -hx; dx <= hx; ++dx, ++i) {
+        double a, ax, ay, b, bx, by;
+        L->Sample(x1.x() + dx, x1.y() + dy, &a, &ax, &ay);
+        R->Sample(x2.x() + dx, x2.y() + dy, &b, &bx, &by);
+        EXPECT_NEAR(r[i], a - b, 1e-9) << i;
+        EXPECT_NEAR(J[i], ax * d1.x() + ay * d1.y() - bx * d2.x() - by * d2.y(), 1e-9) << i;
+      }
+  }
+}
+
 TEST(DepthResidual, RawAndWeightedJacobiansMatchCentralDifferences) {
   auto L = Image(0), R = Image(9.0);
   const PinholeCamera cam = Cam();

@@ -63,6 +63,29 @@ TEST(TrackingImage, JetSampleAgreesWithDoubleSample) {
   EXPECT_NEAR(jv.v[1], dy, 1e-9);
 }
 
+TEST(TrackingImage, SamplePatchGivesTheBitsOfSampleCellAtEveryPatchPoint) {
+  const int w = 30, h = 20, nx = 5, ny = 3;
+  const auto img = Pattern(w, h);
+  std::vector<double> scratch(2 * nx * (ny + 3)), v(nx * ny), dx(nx * ny), dy(nx * ny), v2(nx * ny);
+  const int c0 = 4, r0 = 6;
+  const double fx = 0.375, fy = 0.8125;  // exact in binary: c + fx - c == fx
+  const int base = (r0 - 1) * w + (c0 - 1);
+  TrackingImage::SamplePatch(img->values().data(), base, w, nx, ny, fx, fy, scratch.data(), v.data(),
+                             dx.data(), dy.data());
+  TrackingImage::SamplePatch(img->values().data(), base, w, nx, ny, fx, fy, scratch.data(), v2.data(),
+                             nullptr, nullptr);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      double ev, edx, edy;
+      img->Sample(c0 + i + fx, r0 + j + fy, &ev, &edx, &edy);
+      const int k = j * nx + i;
+      EXPECT_EQ(v[k], ev) << i << "," << j;  // the same arithmetic: the same bits
+      EXPECT_EQ(dx[k], edx) << i << "," << j;
+      EXPECT_EQ(dy[k], edy) << i << "," << j;
+      EXPECT_EQ(v2[k], ev);
+    }
+}
+
 TEST(TrackingImage, OutsideTheMaskOrImageIsInvalid) {
   const int w = 10, h = 8;
   std::vector<uint8_t> valid(w * h, 1);
