@@ -51,6 +51,14 @@ bool StereoMapperOptions::Check(std::string* why) const {
   if (!(init_event_window_s > 0.0 && init_event_window_s <= 1.0))
     return Fail(why, "init_event_window_s", "in (0, 1]", init_event_window_s);
   if (init_min_points < 1) return Fail(why, "init_min_points", ">= 1", init_min_points);
+  if (!(init_event_window_max_s >= init_event_window_s && init_event_window_max_s <= 1.0))
+    return Fail(why, "init_event_window_max_s",
+                "in [init_event_window_s (" + std::to_string(init_event_window_s) + "), 1]",
+                init_event_window_max_s);
+  if (on_loss != "reinitialise" && on_loss != "keep_map")
+    return Fail(why, "on_loss", "reinitialise or keep_map", on_loss);
+  if (keep_map_retries < 0 || keep_map_retries > 1000)
+    return Fail(why, "keep_map_retries", "in [0, 1000]", keep_map_retries);
   if (sgbm_num_disparities < 16 || sgbm_num_disparities % 16 != 0)
     return Fail(why, "sgbm_num_disparities", "a positive multiple of 16", sgbm_num_disparities);
   if (!Odd(sgbm_block_size) || sgbm_block_size < 3 || sgbm_block_size > 31)

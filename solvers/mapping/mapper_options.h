@@ -4,7 +4,8 @@
 // esvo_core/cfg/mapping/mapping_rpg.yaml, or for keys that file does not set,
 // the constant or parameter default of esvo_Mapping.cpp; the ESVO parameter
 // name is given beside each key. One deliberate exception, `denoising` (off;
-// rpg: on), see there. tests/solvers/mapping_defaults_test.cc checks every
+// rpg: on), see there. Keys ESVO does not have are marked "evtrack"; their
+// defaults reproduce ESVO's behaviour. tests/solvers/mapping_defaults_test.cc checks every
 // key against a transcription of mapping_rpg.yaml (tests/data/esvo/).
 #include <yaml-cpp/yaml.h>
 
@@ -37,6 +38,19 @@ struct StereoMapperOptions {
   // init_min_points points (INIT_SGM_DP_NUM_THRESHOLD).
   double init_event_window_s = 0.002;
   int init_min_points = 500;
+  // evtrack (not in ESVO): > init_event_window_s widens the initialisation's
+  // window, up to this length, until it holds events_per_tick events, so a
+  // slowly moving camera (few events in 2 ms) still initialises. Equal to
+  // init_event_window_s (the default): ESVO's fixed window.
+  double init_event_window_max_s = 0.002;
+  // evtrack (not in ESVO): what a loss of track does (MapInputs::tracking_lost).
+  // "reinitialise" (ESVO): forget the depth sets, initialise again with SGBM
+  // at the held pose (tracking waits until it succeeds). "keep_map": hand the
+  // last fused map back at once, so that the tracker resumes from the held
+  // pose against it while the mapper carries on; after keep_map_retries
+  // losses with no map published in between, re-initialise as ESVO.
+  std::string on_loss = "reinitialise";
+  int keep_map_retries = 2;
   // OpenCV StereoSGBM (esvo_Mapping.cpp): 48 disparities, block 11,
   // P1 = 8 * block^2, P2 = 32 * block^2, uniqueness 11.
   int sgbm_num_disparities = 48;
@@ -113,6 +127,9 @@ struct StereoMapperOptions {
     v("denoising", s.denoising);
     v("init_event_window_s", s.init_event_window_s);
     v("init_min_points", s.init_min_points);
+    v("init_event_window_max_s", s.init_event_window_max_s);
+    v("on_loss", s.on_loss);
+    v("keep_map_retries", s.keep_map_retries);
     v("sgbm_num_disparities", s.sgbm_num_disparities);
     v("sgbm_block_size", s.sgbm_block_size);
     v("sgbm_uniqueness_ratio", s.sgbm_uniqueness_ratio);

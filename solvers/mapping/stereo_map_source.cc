@@ -29,7 +29,8 @@ class StereoMapSource : public MapSource {
   // Events up to the last tracked stamp are fed late; keep enough history for
   // the mapper's windows plus the lag (the odometry may hold a pose while lost).
   double recent_window_s() const override {
-    return std::max({options_.event_window_s, options_.init_event_window_s, 1.0 / options_.rate_hz}) + 0.1;
+    return std::max({options_.event_window_s, options_.init_event_window_max_s, 1.0 / options_.rate_hz}) +
+           0.1;
   }
   YAML::Node ToYaml() const override { return options_.ToYaml(); }
 
@@ -37,8 +38,24 @@ class StereoMapSource : public MapSource {
     *update = MapUpdate();
     const CpuTimer timer;
     if (in.tracking_lost && mapper_->initialized()) {
+      if (options_.on_loss == "keep_map" && !map->empty() &&
+          losses_since_publish_ < options_.keep_map_retries) {
+        // Hand the last fused map (still *map) back: the odometry resumes
+        // from the held pose against it; the mapper carries on.
+        ++losses_since_publish_;
+        if (in.tracked && !in.tracked->empty()) EVTRACK_RETURN_IF_ERROR(Feed(in, in.tracked->t_end_ns()));
+        update->attempted = true;
+        update->replaced = true;
+        update->points = static_cast<int>(map->size());
+        update->map_ms = timer.ElapsedMs();
+        VLOG(1) << "stereo mapper: tracking lost at " << FormatSec9(in.t_ns - in.seq->t_begin_ns())
+                << " s, the last map handed back (retry " << losses_since_publish_ << " of "
+                << options_.keep_map_retries << ")";
+        return Status::Ok();
+      }
       mapper_->Reset();  // re-initialise from the held pose, starting now
       have_mapped_ = false;
+      losses_since_publish_ = 0;
       LOG(INFO) << "stereo mapper: tracking lost at " << FormatSec9(in.t_ns - in.seq->t_begin_ns())
                 << " s, re-initialising at the held pose";
     }
@@ -78,6 +95,7 @@ class StereoMapSource : public MapSource {
     if (!tick.message.empty() && tick.initialising)
       LOG(WARNING) << "stereo mapper at " << FormatSec9(t_m - (in.seq ? in.seq->t_begin_ns() : 0))
                    << " s: " << tick.message;
+    if (tick.published) losses_since_publish_ = 0;
     update->attempted = true;
     update->replaced = tick.published;
     update->why_kept = tick.message;
@@ -105,6 +123,7 @@ class StereoMapSource : public MapSource {
   int64_t dt_map_ = 0, last_map_t_ = 0;
   int64_t fed_left_ = INT64_MIN / 2, fed_right_ = INT64_MIN / 2;
   bool have_mapped_ = false;
+  int losses_since_publish_ = 0;  // on_loss keep_map: maps handed back since the last published one
 };
 
 StereoMapperOptions ReadStereoMapperOptions(YamlReader* r) {

@@ -16,7 +16,10 @@
 // map is the SGBM initialisation at the odometry's initial pose (which the
 // odometry takes from ground truth at the first tick only, to fix the gauge),
 // and after a loss (MapInputs::tracking_lost) the mapper forgets its depth
-// sets and initialises again at the odometry's held pose.
+// sets and initialises again at the odometry's held pose (mapper.on_loss
+// reinitialise, ESVO), or first hands its last map back so that tracking
+// resumes at once (keep_map, up to mapper.keep_map_retries times between two
+// published maps).
 #include <memory>
 
 #include "solvers/mapping/mapper_options.h"

@@ -113,8 +113,19 @@ Status StereoMapper::Initialize(const MapperInput& in, SemiDenseMap* map, Mapper
   const std::vector<float> disp = SgbmDisparity(in.ts_left->values(), in.ts_right->values(), W, H, so);
   tick->match_ms = MsSince(t0);
 
-  const auto range =
+  // ESVO: the latest events_per_tick events of the last init_event_window_s;
+  // init_event_window_max_s widens the window until it holds that many.
+  auto range =
       LatestWindow(in.recent_left, in.t_ns, SecToNs(options_.init_event_window_s), options_.events_per_tick);
+  double window_s = options_.init_event_window_s;
+  if (static_cast<int>(range.second - range.first) < options_.events_per_tick &&
+      options_.init_event_window_max_s > options_.init_event_window_s) {
+    range = LatestWindow(in.recent_left, in.t_ns, SecToNs(options_.init_event_window_max_s),
+                         options_.events_per_tick);
+    window_s = range.second > range.first
+                   ? std::max(window_s, NsToSec(in.t_ns - in.recent_left.t_ns[range.first]))
+                   : options_.init_event_window_max_s;
+  }
   tick->events = static_cast<int>(range.second - range.first);
   std::vector<uint8_t> seen(static_cast<size_t>(W) * H, 0);
   const double f = cam_.fx, fb = f * baseline_m_;
@@ -147,17 +158,17 @@ Status StereoMapper::Initialize(const MapperInput& in, SemiDenseMap* map, Mapper
     // Which stage fell short, so that the user knows which key to change.
     std::ostringstream os;
     os << "initialisation: SGBM gave " << tick->kept << " points < mapper.init_min_points "
-       << options_.init_min_points << ": " << tick->events << " left events in the last "
-       << options_.init_event_window_s << " s (at most mapper.events_per_tick " << options_.events_per_tick
-       << "), at " << pixels << " rectified pixels, " << with_disparity << " of them with an SGBM disparity, "
-       << tick->kept << " of those within inverse depth [" << options_.inv_depth_min << ", "
-       << options_.inv_depth_max << "] 1/m";
+       << options_.init_min_points << ": " << tick->events << " left events in the last " << window_s
+       << " s (at most mapper.events_per_tick " << options_.events_per_tick << "), at " << pixels
+       << " rectified pixels, " << with_disparity << " of them with an SGBM disparity, " << tick->kept
+       << " of those within inverse depth [" << options_.inv_depth_min << ", " << options_.inv_depth_max
+       << "] 1/m";
     // The stage that lost the most points.
     const int lost_events = options_.init_min_points - pixels;
     const int lost_sgbm = pixels - with_disparity, lost_range = with_disparity - tick->kept;
     if (lost_events >= lost_sgbm && lost_events >= lost_range)
       os << " (too few events: the camera moves slowly or sees little texture; "
-            "mapper.init_event_window_s widens the window)";
+            "mapper.init_event_window_max_s widens the window)";
     else if (lost_sgbm >= lost_range)
       os << " (SGBM left " << lost_sgbm
          << " event pixels without a disparity: little texture, or the two time surfaces disagree)";

@@ -136,6 +136,40 @@ TEST(StereoVo, EveryTrackerConfigRunsMapStereoUnchanged) {
   EXPECT_EQ(configs, 8);  // six per-frame variants, ts_window, tsem4000_window
 }
 
+// mapper.on_loss keep_map hands the last map back after a loss, so the
+// tracker resumes at once instead of waiting for an SGBM re-initialisation
+// (ESVO's reinitialise). Losses forced by an absurdly tight jump guard.
+TEST(StereoVo, KeepMapTracksOnTheSameMapAfterALossReinitialiseOnANewOne) {
+  const std::unique_ptr<Sequence> seq = Planar();
+  ASSERT_TRUE(seq);
+  const HiddenTruth hidden(*seq, false);
+  const std::string base = "name: x\ntracker:\n  max_jump_m: 0.004\n";
+  const OdometryResult esvo = RunVo(hidden, TrackerConfig::FromString(base, "esvo.yaml"));
+  const OdometryResult keep =
+      RunVo(hidden, TrackerConfig::FromString(
+                        base + "mapper:\n  on_loss: keep_map\n  keep_map_retries: 1000\n", "keep.yaml"));
+  ASSERT_GT(esvo.lost_frames, 0) << "the jump guard must cause losses for this test";
+  // After each loss keep_map tracks the next frame against the same map (the
+  // same point count); reinitialise against a new SGBM map.
+  auto same_map_after_loss = [](const OdometryResult& r, int* losses) {
+    int same = 0;
+    *losses = 0;
+    for (size_t i = 0; i + 1 < r.frames.size(); ++i) {
+      if (!r.frames[i].lost || r.frames[i + 1].lost) continue;
+      ++*losses;
+      same += r.frames[i + 1].points_map == r.frames[i].points_map;
+    }
+    return same;
+  };
+  int losses_esvo = 0, losses_keep = 0;
+  const int same_esvo = same_map_after_loss(esvo, &losses_esvo);
+  const int same_keep = same_map_after_loss(keep, &losses_keep);
+  ASSERT_GT(losses_esvo, 0);
+  ASSERT_GT(losses_keep, 0);
+  EXPECT_EQ(same_keep, losses_keep);
+  EXPECT_LT(same_esvo, losses_esvo);
+}
+
 TEST(StereoVo, BadMapperKeysAndMonocularInputsAreRefusedByName) {
   const std::unique_ptr<Sequence> seq = Planar();
   ASSERT_TRUE(seq);
