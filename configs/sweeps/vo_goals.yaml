@@ -12,6 +12,8 @@ sequences:
   - simu_office_6dof
 variants:
   - {name: TS, config: ../trackers/ts.yaml, overrides: {pipeline.map: stereo}}
+  # evtrack's loss handling (mapper.on_loss keep_map, a widened SGBM window; README, Stereo VO)
+  - {name: TS-keepmap, config: ../trackers/ts.yaml, overrides: {pipeline.map: stereo, mapper.on_loss: keep_map, mapper.init_event_window_max_s: 0.01}}
 snapshot_at_s: [2.5]
 failed_lost_fraction: 0.1
 eval: {align: se3, assoc: unique, max_dt_s: 0.02, rpe_delta_s: 1.0}
