@@ -55,6 +55,7 @@ estimator:
   name: sliding_window    # solvers/window/sliding_window.h: the last `window` frames in one problem
   window: 5               # frames per solve
   marginalization: schur  # schur (the leaving frame into a linear prior) | fixed (kept as constants)
+  prior_mean: estimate    # schur prior centred at the current estimates | marginal (the exact linear marginal; unstable, README)
   motion_prior_weight: 1.0  # scales the constant-velocity prior's information (0 = off)
   sigma_acc_trans: 1.0    # white-noise acceleration, m/s^2/sqrt(Hz) (chosen on simu_office_6dof 0-1 s)
   sigma_acc_rot: 1.0      # rad/s^2/sqrt(Hz)

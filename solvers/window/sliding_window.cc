@@ -22,6 +22,8 @@ bool SlidingWindowOptions::Check(std::string* why) const {
   if (window < 1) return fail("window", "must be >= 1, got " + std::to_string(window));
   if (marginalization != "schur" && marginalization != "fixed")
     return fail("marginalization", "must be schur or fixed, got '" + marginalization + "'");
+  if (prior_mean != "estimate" && prior_mean != "marginal")
+    return fail("prior_mean", "must be estimate or marginal, got '" + prior_mean + "'");
   if (!(motion_prior_weight >= 0.0 && std::isfinite(motion_prior_weight)))
     return fail("motion_prior_weight", "must be >= 0");
   if (!(sigma_acc_trans > 0.0 && std::isfinite(sigma_acc_trans)))
@@ -265,6 +267,9 @@ void SlidingWindowEstimator::Drop(const PinholeCamera& cam) {
     blocks.push_back(pb);
   }
   LinearPrior p = MarginalizeBlocks(&b.problem, all, ptrs, blocks, 1);
+  // prior_mean: estimate keeps the information and centres the prior at the
+  // current estimates (its gradient there is dropped; header).
+  if (options_.prior_mean == "estimate") p.e0.setZero();
   frames_.pop_front();
   prior_ids_.assign(ids.begin() + 1, ids.end());
   has_prior_ = p.rows() > 0 && !prior_ids_.empty();

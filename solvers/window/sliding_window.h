@@ -21,6 +21,16 @@
 //    was connected to (costs/marginal_prior.h); `marginalization: fixed`
 //    keeps the last two departed poses as constants, so that the
 //    constant-velocity prior still ties the oldest free frames to them.
+//    The schur prior keeps the Schur complement's information; its mean is
+//    `prior_mean`: `estimate` (default: centred at the frames' current
+//    estimates, e0 = 0) or `marginal` (the exact linear marginal, mean from
+//    the Schur-complemented gradient). `marginal` is unstable on weakly
+//    observable directions: the leaving frame's alignment gradient, divided
+//    by its Gauss-Newton information along a near-degenerate direction,
+//    puts the prior's minimum 10-20 cm from its linearisation point on
+//    simu_office_planar (tens of standard deviations), and the window
+//    follows it (README, "Sliding-window estimation"; the unbounded window,
+//    which marginalises nothing, runs away on the same frames).
 // Every prior's information is in units of the alignment residual: it is
 // multiplied by image_noise^2 (the residual's standard deviation, intensity
 // units), i.e. the cost is sum rho(r^2) / 2 + image_noise^2 |r_prior|^2 / 2,
@@ -58,6 +68,7 @@ namespace evtrack {
 struct SlidingWindowOptions {
   int window = 5;                         // K frames per solve (>= 1)
   std::string marginalization = "schur";  // schur | fixed
+  std::string prior_mean = "estimate";    // schur prior centred at: estimate | marginal
   double motion_prior_weight = 1.0;       // scales the constant-velocity information; 0 = off
   double sigma_acc_trans = 1.0;           // m / s^2 / sqrt(Hz), white-noise acceleration
   double sigma_acc_rot = 1.0;             // rad / s^2 / sqrt(Hz)
@@ -69,6 +80,7 @@ struct SlidingWindowOptions {
   static void Fields(Self& s, V&& v) {
     v("window", s.window);
     v("marginalization", s.marginalization);
+    v("prior_mean", s.prior_mean);
     v("motion_prior_weight", s.motion_prior_weight);
     v("sigma_acc_trans", s.sigma_acc_trans);
     v("sigma_acc_rot", s.sigma_acc_rot);

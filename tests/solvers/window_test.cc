@@ -186,6 +186,7 @@ TEST(SlidingWindow, OptionsAreCheckedNamingTheKey) {
   };
   EXPECT_NE(error("  window: 0\n").find("estimator.window"), std::string::npos);
   EXPECT_NE(error("  marginalization: drop\n").find("estimator.marginalization"), std::string::npos);
+  EXPECT_NE(error("  prior_mean: zero\n").find("estimator.prior_mean"), std::string::npos);
   EXPECT_NE(error("  motion_prior_weight: -1\n").find("estimator.motion_prior_weight"), std::string::npos);
   EXPECT_NE(error("  sigma_acc_trans: 0\n").find("estimator.sigma_acc_trans"), std::string::npos);
   EXPECT_NE(error("  sigma_acc_rot: -2\n").find("estimator.sigma_acc_rot"), std::string::npos);
@@ -269,6 +270,34 @@ double MeanTransError(const Sequence& seq, const Trajectory& est) {
   return est.size() ? sum / est.size() : 1e9;
 }
 
+double MaxStep(const Trajectory& t) {
+  double m = 0.0;
+  for (size_t i = 1; i < t.size(); ++i)
+    m = std::max(m, (t[i].T_world_cam.translation() - t[i - 1].T_world_cam.translation()).norm());
+  return m;
+}
+
+TEST(SlidingWindow, SchurWindowOfThreeKeepsTrackOnThePlanarOffice) {
+  // The schur drift (README, "Sliding-window estimation"): window 3 on
+  // simu_office_planar. With the exact linear marginal as the prior's mean
+  // the whole window jumps by centimetres along the scene's weak direction
+  // (ty against rx) and frames are lost ("implausible jump"); centred at the
+  // estimates (the default) it tracks, every step between frames well under
+  // the 2 cm that the 0.35 m/s motion and the per-frame jitter allow.
+  const auto seq = Office();
+  const std::string base = "  name: sliding_window\n  window: 3\n  marginalization: schur\n";
+  const OdometryResult centred = RunOdometry(*seq, base + "  prior_mean: estimate\n", 1.0);
+  ASSERT_GT(centred.trajectory.size(), 90u);
+  EXPECT_EQ(centred.lost_frames, 0);
+  EXPECT_LT(MaxStep(centred.trajectory), 0.02);
+  EXPECT_LT(MeanTransError(*seq, centred.trajectory), 0.02);
+  const OdometryResult marginal = RunOdometry(*seq, base + "  prior_mean: marginal\n", 1.0);
+  std::printf("prior_mean estimate: %d lost, max step %.1f mm; marginal: %d lost, max step %.1f mm\n",
+              centred.lost_frames, 1e3 * MaxStep(centred.trajectory), marginal.lost_frames,
+              1e3 * MaxStep(marginal.trajectory));
+  EXPECT_TRUE(marginal.lost_frames > 0 || MaxStep(marginal.trajectory) > 0.03);  // the bug, reproduced
+}
+
 TEST(SlidingWindow, EveryOptionChangesTheEstimateAndAllStillTrack) {
   const auto seq = Office();
   const std::string base = "  name: sliding_window\n";
@@ -276,16 +305,16 @@ TEST(SlidingWindow, EveryOptionChangesTheEstimateAndAllStillTrack) {
   ASSERT_GT(def.trajectory.size(), 30u);
   EXPECT_EQ(def.lost_frames, 0);
   EXPECT_LT(MeanTransError(*seq, def.trajectory), 0.02);
-  for (const char* opt :
-       {"  window: 3\n", "  marginalization: fixed\n", "  motion_prior_weight: 20\n",
-        "  sigma_acc_trans: 0.5\n", "  sigma_acc_rot: 0.5\n",
-        "  pose_prior_sigma_m: 0.001\n  pose_prior_sigma_deg: 0.1\n", "  image_noise: 10\n"}) {
+  for (const char* opt : {"  window: 3\n", "  marginalization: fixed\n", "  motion_prior_weight: 20\n",
+                          "  sigma_acc_trans: 0.5\n", "  sigma_acc_rot: 0.5\n",
+                          "  pose_prior_sigma_m: 0.001\n  pose_prior_sigma_deg: 0.1\n", "  image_noise: 10\n",
+                          "  prior_mean: marginal\n"}) {
     const OdometryResult r = RunOdometry(*seq, base + opt, 0.4);
-    // Tracks (window 3 with schur loses a few frames on this planar scene:
-    // README, "Sliding-window estimation", known issues).
     std::printf("%s-> %d lost, mean error %.2f cm\n", opt, r.lost_frames,
                 100 * MeanTransError(*seq, r.trajectory));
-    EXPECT_LE(r.lost_frames, 10) << opt;
+    // Tracks (a 20x stiffer motion prior loses a few frames where the motion
+    // accelerates).
+    EXPECT_LE(r.lost_frames, std::string(opt).find("weight") != std::string::npos ? 10 : 0) << opt;
     EXPECT_LT(MeanTransError(*seq, r.trajectory), 0.03) << opt;
     if (r.trajectory.size() == def.trajectory.size()) {
       EXPECT_GT(MaxPoseDifference(def.trajectory, r.trajectory), 1e-7) << opt;
