@@ -105,14 +105,25 @@ LinearPrior MarginalizeBlocks(ceres::Problem* problem,
     J.middleCols(offset[i], 6) = J.middleCols(offset[i], 6) * M.inverse();
   }
   const Eigen::Map<const Eigen::VectorXd> r(residuals.data(), static_cast<int>(residuals.size()));
-  const Eigen::MatrixXd H = J.transpose() * J;
-  const Eigen::VectorXd b = J.transpose() * r;
-  const int m = n_marg > 0 ? offset[n_marg - 1] + blocks[n_marg - 1].tangent_size() : 0;
+  return MarginalizeInformation(J.transpose() * J, J.transpose() * r, blocks, n_marg);
+}
+
+LinearPrior MarginalizeInformation(const Eigen::MatrixXd& H, const Eigen::VectorXd& b,
+                                   const std::vector<PriorBlock>& blocks, int n_marg) {
+  CHECK(n_marg >= 0 && n_marg <= static_cast<int>(blocks.size()));
+  int n = 0, m = 0;
+  for (size_t i = 0; i < blocks.size(); ++i) {
+    n += blocks[i].tangent_size();
+    if (static_cast<int>(i) < n_marg) m = n;
+  }
+  CHECK(H.rows() == n && H.cols() == n && b.size() == n);
   Eigen::MatrixXd H_keep;
   Eigen::VectorXd b_keep;
   SchurComplement(H, b, m, &H_keep, &b_keep);
   LinearPrior prior;
   prior.blocks.assign(blocks.begin() + n_marg, blocks.end());
+  for (PriorBlock& pb : prior.blocks)
+    if (pb.param) pb.size = pb.param->ambient_size();
   SqrtFromInformation(H_keep, b_keep, &prior.R, &prior.e0);
   return prior;
 }

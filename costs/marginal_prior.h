@@ -78,6 +78,15 @@ LinearPrior MarginalizeBlocks(ceres::Problem* problem,
                               const std::vector<double*>& block_ptrs, const std::vector<PriorBlock>& blocks,
                               int n_marg);
 
+// The same from the Gauss-Newton normal equations H, b (cost 0.5 d^T H d +
+// b^T d) already in the errors delta of `blocks` (canonical tangent for
+// poses) at their linearisation points (blocks[i].T_bar / x_bar set):
+// eliminates the first n_marg blocks. MarginalizeBlocks forms H, b from a
+// Ceres problem and calls this; a solver that assembles its own normal
+// equations (solvers/window) calls it directly.
+LinearPrior MarginalizeInformation(const Eigen::MatrixXd& H, const Eigen::VectorXd& b,
+                                   const std::vector<PriorBlock>& blocks, int n_marg);
+
 // The prior as a cost on its blocks (parameter blocks in the order of
 // prior.blocks, ambient layouts).
 class MarginalPriorCost final : public ceres::CostFunction {

@@ -41,21 +41,21 @@ void RegisterBuiltinEstimators(Registry* r) {
     if (o) o->Finish();
     return std::make_unique<PerFrameEstimator>(tracker);
   });
-  r->Register("sliding_window",
-              [](YamlReader* o, const TrackerOptions& tracker) -> std::unique_ptr<Estimator> {
-                SlidingWindowOptions w;
-                if (o) {
-                  ReadFields(*o, &w);
-                  CheckOrThrow(w, o->file());
-                  if (tracker.solver != TrackerSolverName(TrackerSolver::kCeres))
-                    throw Error(o->file() + ": " +
-                                KeyError("tracker.solver",
-                                         "estimator sliding_window solves with Ceres: "
-                                         "needs 'ceres', got '" +
-                                             tracker.solver + "'"));
-                }
-                return std::make_unique<SlidingWindowEstimator>(w, tracker);
-              });
+  r->Register(
+      "sliding_window", [](YamlReader* o, const TrackerOptions& tracker) -> std::unique_ptr<Estimator> {
+        SlidingWindowOptions w;
+        if (o) {
+          ReadFields(*o, &w);
+          CheckOrThrow(w, o->file());
+          if (tracker.solver != TrackerSolverName(TrackerSolver::kCeres) &&
+              tracker.solver != TrackerSolverName(TrackerSolver::kLean))
+            throw Error(
+                o->file() + ": " +
+                KeyError("tracker.solver", "estimator sliding_window solves with 'ceres' or 'lean', got '" +
+                                               tracker.solver + "'"));
+        }
+        return std::make_unique<SlidingWindowEstimator>(w, tracker);
+      });
 }
 
 Registry& GetRegistry() {

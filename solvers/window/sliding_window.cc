@@ -11,6 +11,7 @@
 #include "core/cpu_time.h"
 #include "costs/alignment_cost.h"
 #include "costs/robust_loss.h"
+#include "solvers/window/lean_window.h"
 
 namespace evtrack {
 
@@ -49,18 +50,20 @@ struct SlidingWindowEstimator::WindowFrame {
   SE3 T_cam_world_pred;  // the motion model's prediction
 };
 
-// One Ceres problem over the window (or over the factors of one frame, for
-// marginalisation), with its blocks in the anchor frame.
+// The window's problem (or the factors of one frame, for marginalisation),
+// with its blocks in the anchor frame, for either solver.
 struct SlidingWindowEstimator::Built {
-  explicit Built(const SE3& T_world_anchor_in)
-      : problem(AlignmentProblemOptions()), T_world_anchor(T_world_anchor_in) {}
-  ceres::Problem problem;
+  explicit Built(const SE3& T_world_anchor_in) : T_world_anchor(T_world_anchor_in) {}
+  WindowProblem problem;
   SE3 T_world_anchor;
-  std::map<int64_t, std::vector<double>> x;                // per frame id, ambient
+  std::map<int64_t, int> block;                            // frame id -> block of `problem`
   std::deque<std::vector<Eigen::Vector3d>> points_anchor;  // alignment points that needed a transform
-  std::vector<int64_t> touched;  // frame ids the residuals touch, in first-touch order
+  std::vector<int64_t> touched;                            // frame ids the terms touch, in first-touch order
   void Touch(int64_t id) {
     if (std::find(touched.begin(), touched.end(), id) == touched.end()) touched.push_back(id);
+  }
+  SE3 Pose(int64_t id, const PoseParameterization& param) const {
+    return param.ToPose(problem.x[block.at(id)].data());
   }
 };
 
@@ -78,10 +81,11 @@ SlidingWindowEstimator::SlidingWindowEstimator(const SlidingWindowOptions& optio
   std::string why;
   if (!options_.Check(&why)) throw Error("sliding_window options: " + why);
   if (!tracker_options_.Check(&why)) throw Error("tracker options: " + why);
-  if (tracker_options_.solver != TrackerSolverName(TrackerSolver::kCeres))
-    throw Error(KeyError(
-        "tracker.solver",
-        "estimator sliding_window solves with Ceres: needs 'ceres', got '" + tracker_options_.solver + "'"));
+  if (tracker_options_.solver != TrackerSolverName(TrackerSolver::kCeres) &&
+      tracker_options_.solver != TrackerSolverName(TrackerSolver::kLean))
+    throw Error(KeyError("tracker.solver", "estimator sliding_window solves with 'ceres' or 'lean', got '" +
+                                               tracker_options_.solver + "'"));
+  lean_ = tracker_options_.solver == TrackerSolverName(TrackerSolver::kLean);
   param_ = CreatePoseParameterization(tracker_options_.parameterization);
   loss_ = CreateLoss(tracker_options_.loss, tracker_options_.loss_scale);
   noise_.sigma_acc_trans = options_.sigma_acc_trans;
@@ -119,14 +123,18 @@ void SlidingWindowEstimator::AddFactors(Built* b, const PinholeCamera& cam, int6
   if (fixed) chain.assign(departed_.begin(), departed_.end());
   const size_t n_departed = chain.size();
   chain.insert(chain.end(), frames_.begin(), frames_.end());
-  auto block = [&](const WindowFrame& f) -> double* {
-    auto it = b->x.find(f.id);
-    if (it != b->x.end()) return it->second.data();
-    std::vector<double>& x = b->x[f.id];
-    x.resize(param_->ambient_size());
-    param_->FromPose(f.T_cam_world * b->T_world_anchor, x.data());
-    b->problem.AddParameterBlock(x.data(), param_->ambient_size(), param_->manifold());
-    return x.data();
+  WindowProblem& wp = b->problem;
+  wp.param = param_.get();
+  wp.loss = loss_.get();
+  wp.cam = &cam;
+  wp.points_per_block = tracker_options_.points_per_block;
+  wp.autodiff = tracker_options_.autodiff;
+  auto block = [&](const WindowFrame& f) -> int {
+    auto it = b->block.find(f.id);
+    if (it != b->block.end()) return it->second;
+    const int i = wp.AddBlock(f.T_cam_world * b->T_world_anchor);
+    b->block[f.id] = i;
+    return i;
   };
   auto is_departed = [&](size_t i) { return i < n_departed; };
   auto wants = [&](std::initializer_list<int64_t> ids) {
@@ -138,13 +146,10 @@ void SlidingWindowEstimator::AddFactors(Built* b, const PinholeCamera& cam, int6
   const double s_img = options_.image_noise;  // priors in alignment-residual units
 
   // Alignment residuals of each free frame on its own image.
-  AlignmentCostOptions co;
-  co.points_per_block = tracker_options_.points_per_block;
-  co.autodiff = tracker_options_.autodiff;
   for (size_t i = n_departed; i < chain.size(); ++i) {
     const WindowFrame& f = *chain[i];
     if (!wants({f.id})) continue;
-    double* x = block(f);
+    const int x = block(f);
     const SE3 T_anchor_ref = T_anchor_world * f.T_world_ref;
     const std::vector<Eigen::Vector3d>* pts = &f.points_ref;
     if (!SameSE3(T_anchor_ref, SE3())) {
@@ -154,7 +159,7 @@ void SlidingWindowEstimator::AddFactors(Built* b, const PinholeCamera& cam, int6
       for (const Eigen::Vector3d& p : f.points_ref) pa.push_back(T_anchor_ref * p);
       pts = &pa;
     }
-    AddAlignmentResiduals(*f.image, cam, *pts, *param_, loss_.get(), co, x, &b->problem);
+    wp.alignments.push_back({x, f.image.get(), pts});
     b->Touch(f.id);
   }
   // Per-frame pose priors at the predictions.
@@ -165,8 +170,8 @@ void SlidingWindowEstimator::AddFactors(Built* b, const PinholeCamera& cam, int6
     for (size_t i = n_departed; i < chain.size(); ++i) {
       const WindowFrame& f = *chain[i];
       if (!wants({f.id})) continue;
-      b->problem.AddResidualBlock(new PosePriorCost(*param_, f.T_cam_world_pred * b->T_world_anchor, sq),
-                                  nullptr, block(f));
+      wp.factors.push_back(
+          {std::make_unique<PosePriorCost>(*param_, f.T_cam_world_pred * b->T_world_anchor, sq), {block(f)}});
       b->Touch(f.id);
     }
   }
@@ -181,14 +186,12 @@ void SlidingWindowEstimator::AddFactors(Built* b, const PinholeCamera& cam, int6
       if (!(dt_a > 0.0 && dt_b > 0.0)) continue;
       const Vector6d sq =
           std::sqrt(options_.motion_prior_weight) * s_img * noise_.SqrtInformation(dt_a, dt_b);
-      double* xa = block(a);
-      double* xc = block(c);
-      double* xn = block(n);
-      b->problem.AddResidualBlock(new ConstantVelocityPriorCost(*param_, dt_a, dt_b, sq), nullptr, xa, xc,
-                                  xn);
+      const int xa = block(a), xc = block(c), xn = block(n);
+      wp.factors.push_back(
+          {std::make_unique<ConstantVelocityPriorCost>(*param_, dt_a, dt_b, sq), {xa, xc, xn}});
       for (size_t k : {i - 1, i, i + 1}) {
         if (is_departed(k))
-          b->problem.SetParameterBlockConstant(b->x[chain[k]->id].data());
+          wp.constant[b->block.at(chain[k]->id)] = true;
         else
           b->Touch(chain[k]->id);
       }
@@ -209,12 +212,12 @@ void SlidingWindowEstimator::AddFactors(Built* b, const PinholeCamera& cam, int6
         touches = touches || chain[i]->id == only;
       }
       if (!any_free || !touches) continue;
-      std::vector<double*> xs;
+      std::vector<int> xs;
       for (int i : u.frames) xs.push_back(block(*chain[i]));
-      b->problem.AddResidualBlock(cost.release(), nullptr, xs);
+      wp.factors.push_back({std::move(cost), xs});
       for (int i : u.frames) {
         if (is_departed(i))
-          b->problem.SetParameterBlockConstant(b->x[chain[i]->id].data());
+          wp.constant[b->block.at(chain[i]->id)] = true;
         else
           b->Touch(chain[i]->id);
       }
@@ -225,7 +228,7 @@ void SlidingWindowEstimator::AddFactors(Built* b, const PinholeCamera& cam, int6
   // prior then carries it on (one prior at a time).
   if (has_prior_) {
     LinearPrior p = prior_;
-    std::vector<double*> xs;
+    std::vector<int> xs;
     for (size_t k = 0; k < p.blocks.size(); ++k) {
       p.blocks[k].T_bar = p.blocks[k].T_bar * b->T_world_anchor;
       auto it = std::find_if(frames_.begin(), frames_.end(),
@@ -234,7 +237,7 @@ void SlidingWindowEstimator::AddFactors(Built* b, const PinholeCamera& cam, int6
       xs.push_back(block(**it));
       b->Touch(prior_ids_[k]);
     }
-    b->problem.AddResidualBlock(new MarginalPriorCost(std::move(p)), nullptr, xs);
+    wp.factors.push_back({std::make_unique<MarginalPriorCost>(std::move(p)), xs});
   }
 }
 
@@ -248,25 +251,46 @@ void SlidingWindowEstimator::Drop(const PinholeCamera& cam) {
     return;
   }
   // Schur: every factor touching the oldest frame (and the previous prior),
-  // linearised at the current estimates, the oldest eliminated.
+  // linearised at the current estimates, the oldest eliminated. The normal
+  // equations come from WindowProblem::Linearize (the same for both
+  // solvers), mapped from the manifolds' tangents into the prior's errors
+  // (canonical tangent at delta = 0: J_can = J_tan M^-1).
   Built b(oldest->T_world_ref);
   AddFactors(&b, cam, oldest->id);
-  std::vector<ceres::ResidualBlockId> all;
-  b.problem.GetResidualBlocks(&all);
   std::vector<int64_t> ids = b.touched;
   auto pos = std::find(ids.begin(), ids.end(), oldest->id);
   CHECK(pos != ids.end());
   ids.erase(pos);
   ids.insert(ids.begin(), oldest->id);
-  std::vector<double*> ptrs;
+  WindowProblem& wp = b.problem;
+  std::vector<const double*> xs;
+  for (const std::vector<double>& x : wp.x) xs.push_back(x.data());
+  WindowProblem::Normal ne;
+  wp.Linearize(xs, true, &ne);
+  const std::vector<int> free_index = wp.FreeIndex(nullptr);
+  const int n = 6 * static_cast<int>(ids.size());
+  Eigen::MatrixXd H(n, n);
+  Eigen::VectorXd g(n);
   std::vector<PriorBlock> blocks;
+  std::vector<Matrix6d> Mi;
+  std::vector<int> fi;
   for (int64_t id : ids) {
-    ptrs.push_back(b.x.at(id).data());
+    const int bi = b.block.at(id);
+    CHECK_GE(free_index[bi], 0);
+    fi.push_back(free_index[bi]);
+    Mi.push_back(TangentFromCanonical(*param_, wp.x[bi].data()).inverse());
     PriorBlock pb;
     pb.param = param_.get();
+    pb.T_bar = param_->ToPose(wp.x[bi].data());
     blocks.push_back(pb);
   }
-  LinearPrior p = MarginalizeBlocks(&b.problem, all, ptrs, blocks, 1);
+  CHECK_EQ(static_cast<int>(ids.size()) * 6, static_cast<int>(ne.g.size())) << "a block no term touches";
+  for (size_t i = 0; i < ids.size(); ++i) {
+    g.segment<6>(6 * i) = Mi[i].transpose() * ne.g.segment<6>(6 * fi[i]);
+    for (size_t j = 0; j < ids.size(); ++j)
+      H.block<6, 6>(6 * i, 6 * j) = Mi[i].transpose() * ne.H.block<6, 6>(6 * fi[i], 6 * fi[j]) * Mi[j];
+  }
+  LinearPrior p = MarginalizeInformation(H, g, blocks, 1);
   // prior_mean: estimate keeps the information and centres the prior at the
   // current estimates (its gradient there is dropped; header).
   if (options_.prior_mean == "estimate") p.e0.setZero();
@@ -311,35 +335,54 @@ void SlidingWindowEstimator::Estimate(const SemiDenseMap& map, const PinholeCame
 
   Built b(frames_.front()->T_world_ref);
   AddFactors(&b, cam, -1);
-  ceres::Solver::Options so = AlignmentSolverOptions(tracker_options_.max_iterations);
-  so.linear_solver_type =
-      tracker_options_.linear_solver == "dense_qr" ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;
   // The window's cost is the sum of its frames': a relative decrease of
   // function_tolerance of ONE frame's cost, so that the newest frame (the one
   // far from its optimum) is solved as tightly as the per-frame tracker
   // solves it (window 1: the same tolerance).
-  so.function_tolerance = tracker_options_.function_tolerance / static_cast<double>(frames_.size());
-  so.parameter_tolerance = tracker_options_.parameter_tolerance;
-  so.gradient_tolerance = 1e-12;
-  so.initial_trust_region_radius = tracker_options_.initial_trust_region_radius;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &b.problem, &summary);
-  rec.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
-  rec.cost_initial = summary.initial_cost;
-  rec.cost_final = summary.final_cost;
-  rec.termination = ceres::TerminationTypeToString(summary.termination_type);
-  if (summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE)
-    return lose("solver failure: " + summary.message);
+  const double ftol = tracker_options_.function_tolerance / static_cast<double>(frames_.size());
+  double final_cost = 0.0;
+  if (lean_) {
+    LeanSolverOptions lo;
+    lo.max_iterations = tracker_options_.max_iterations;
+    lo.function_tolerance = ftol;
+    lo.parameter_tolerance = tracker_options_.parameter_tolerance;
+    lo.gradient_tolerance = 1e-12;
+    lo.initial_trust_region_radius = tracker_options_.initial_trust_region_radius;
+    const LeanSolverSummary summary = SolveWindowLean(lo, &b.problem);
+    rec.iterations = summary.iterations;
+    rec.cost_initial = summary.initial_cost;
+    rec.cost_final = final_cost = summary.final_cost;
+    rec.termination = summary.termination;
+    if (summary.termination == "FAILURE") return lose("solver failure: " + summary.message);
+  } else {
+    ceres::Problem problem(AlignmentProblemOptions());
+    b.problem.AddToCeres(&problem);
+    ceres::Solver::Options so = AlignmentSolverOptions(tracker_options_.max_iterations);
+    so.linear_solver_type =
+        tracker_options_.linear_solver == "dense_qr" ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;
+    so.function_tolerance = ftol;
+    so.parameter_tolerance = tracker_options_.parameter_tolerance;
+    so.gradient_tolerance = 1e-12;
+    so.initial_trust_region_radius = tracker_options_.initial_trust_region_radius;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    rec.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
+    rec.cost_initial = summary.initial_cost;
+    rec.cost_final = final_cost = summary.final_cost;
+    rec.termination = ceres::TerminationTypeToString(summary.termination_type);
+    if (summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE)
+      return lose("solver failure: " + summary.message);
+  }
 
   const SE3 T_anchor_world = b.T_world_anchor.inverse();
-  const SE3 T_cam_world_new = param_->ToPose(b.x.at(nf->id).data()) * T_anchor_world;
+  const SE3 T_cam_world_new = b.Pose(nf->id, *param_) * T_anchor_world;
   const SE3 T_cur_ref = T_cam_world_new * map.T_world_ref;
-  if (!judge_.PlausibleSolution(frame->T_cur_ref_init, T_cur_ref, summary.final_cost, &why)) return lose(why);
+  if (!judge_.PlausibleSolution(frame->T_cur_ref_init, T_cur_ref, final_cost, &why)) return lose(why);
   CountValidInliers(*nf->image, cam, nf->points_ref, T_cur_ref, tracker_options_.inlier_residual,
                     &rec.points_valid, &rec.points_inlier);
   if (!judge_.Supported(rec.points_sampled, rec.points_valid, rec.points_inlier, &why)) return lose(why);
 
-  for (auto& f : frames_) f->T_cam_world = param_->ToPose(b.x.at(f->id).data()) * T_anchor_world;
+  for (auto& f : frames_) f->T_cam_world = b.Pose(f->id, *param_) * T_anchor_world;
   rec.lost = false;
   rec.lost_reason.clear();
   rec.solve_ms += timer.ElapsedMs();

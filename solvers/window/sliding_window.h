@@ -40,11 +40,13 @@
 // T_cur_ref_init), drops the oldest if the window is over-full, solves with
 // Levenberg-Marquardt (tracker.max_iterations, tolerances (function_tolerance
 // divided by the number of frames: the cost sums them), trust region,
-// linear solver as the per-frame tracker; Ceres only: tracker.solver must be
-// ceres) and reports the NEWEST frame's pose (causal: older poses are
-// refined for the next solves, not re-reported). Lost-track rules are the
-// per-frame tracker's (solvers/track_judgement.h) on the newest frame, its
-// jump measured from its prediction. Reset() empties the window and priors.
+// linear solver as the per-frame tracker), with Ceres (tracker.solver: ceres)
+// or the lean window solver (tracker.solver: lean,
+// solvers/window/lean_window.h: the same LM on the banded 6K x 6K normal
+// equations, same solution and iterations up to rounding), and reports the NEWEST frame's pose (causal: older
+// poses are refined for the next solves, not re-reported). Lost-track rules are the per-frame tracker's
+// (solvers/track_judgement.h) on the newest frame, its jump measured from its prediction. Reset() empties the
+// window and priors.
 //
 // window: 1 with motion_prior_weight: 0 and no pose prior is the per-frame
 // Ceres tracker (the same problem: tests/solvers/window_test.cc).
@@ -62,6 +64,7 @@
 #include "solvers/track_judgement.h"
 #include "solvers/tracker.h"
 #include "solvers/vo/estimator.h"
+#include "solvers/window/window_problem.h"
 
 namespace evtrack {
 
@@ -93,7 +96,8 @@ struct SlidingWindowOptions {
 
 class SlidingWindowEstimator : public Estimator {
  public:
-  // Throws Error (naming the key) for bad options or tracker.solver != ceres.
+  // Throws Error (naming the key) for bad options or a tracker.solver other
+  // than ceres or lean.
   SlidingWindowEstimator(const SlidingWindowOptions& options, const TrackerOptions& tracker);
   ~SlidingWindowEstimator() override;
   std::string name() const override { return "sliding_window"; }
@@ -151,6 +155,7 @@ class SlidingWindowEstimator : public Estimator {
   LinearPrior prior_;                                  // schur: T_bar of its blocks in the WORLD frame
   std::vector<int64_t> prior_ids_;                     // frame ids of prior_.blocks
   bool has_prior_ = false;
+  bool lean_ = false;  // tracker.solver: lean (solvers/window/lean_window.h)
   int64_t next_id_ = 0;
 };
 

@@ -2,7 +2,8 @@
 // one Estimate of a full window of 5 frames x 2000 sampled points (the new
 // frame's marginalisation of the oldest included), at most 10 iterations,
 // on synthetic frames of a camera moving at a constant twist (~1 px
-// prediction error), beside the per-frame Ceres solve of one such frame in
+// prediction error), with Ceres and with the lean window solver
+// (tracker.solver: lean), beside the per-frame solve of one such frame in
 // the same run (compare as ratios).
 //   bin/bench_window --benchmark_filter=.
 // Counters: iterations (Ceres iterations per solve), window (frames).
@@ -58,13 +59,14 @@ const WindowFrames& TheFrames() {
   return f;
 }
 
-void WindowSolve(benchmark::State& state, const char* marginalization) {
+void WindowSolve(benchmark::State& state, const char* marginalization, const char* solver) {
   const WindowFrames& w = TheFrames();
   SlidingWindowOptions o;
   o.window = 5;
   o.marginalization = marginalization;
   TrackerOptions t;
   t.max_iterations = 10;
+  t.solver = solver;
   SlidingWindowEstimator est(o, t);
   int k = 0;
   double iters = 0;
@@ -91,10 +93,11 @@ void WindowSolve(benchmark::State& state, const char* marginalization) {
   state.counters["lost"] = lost;
 }
 
-void PerFrameSolve(benchmark::State& state) {
+void PerFrameSolve(benchmark::State& state, const char* solver) {
   const WindowFrames& w = TheFrames();
   TrackerOptions t;
   t.max_iterations = 10;
+  t.solver = solver;
   const Tracker tracker(t);
   int k = 0;
   double iters = 0;
@@ -110,9 +113,20 @@ void PerFrameSolve(benchmark::State& state) {
   state.counters["iterations"] = n ? iters / n : 0;
 }
 
-BENCHMARK_CAPTURE(WindowSolve, schur, "schur")->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
-BENCHMARK_CAPTURE(WindowSolve, fixed, "fixed")->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
-BENCHMARK(PerFrameSolve)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(WindowSolve, schur, "schur", "ceres")
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(WindowSolve, fixed, "fixed", "ceres")
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(WindowSolve, schur_lean, "schur", "lean")
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(WindowSolve, fixed_lean, "fixed", "lean")
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(PerFrameSolve, ceres, "ceres")->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(PerFrameSolve, lean, "lean")->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace evtrack

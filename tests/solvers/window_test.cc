@@ -194,9 +194,10 @@ TEST(SlidingWindow, OptionsAreCheckedNamingTheKey) {
   EXPECT_NE(error("  pose_prior_sigma_m: -1\n").find("estimator.pose_prior_sigma_m"), std::string::npos);
   EXPECT_NE(error("  image_noise: 0\n").find("estimator.image_noise"), std::string::npos);
   EXPECT_NE(error("  windw: 3\n").find("estimator.windw"), std::string::npos);
-  const std::string lean = error("  window: 3\n", "tracker:\n  solver: lean\n");
-  EXPECT_NE(lean.find("tracker.solver"), std::string::npos) << lean;
-  EXPECT_NE(lean.find("w.yaml"), std::string::npos) << lean;
+  const std::string batched = error("  window: 3\n", "tracker:\n  solver: esvo_batched\n");
+  EXPECT_NE(batched.find("tracker.solver"), std::string::npos) << batched;
+  EXPECT_NE(batched.find("w.yaml"), std::string::npos) << batched;
+  EXPECT_EQ(error("  window: 3\n", "tracker:\n  solver: lean\n"), "");
   EXPECT_EQ(
       error("  window: 3\n  marginalization: fixed\n  pose_prior_sigma_m: 0.01\n  pose_prior_sigma_deg: 1\n"),
       "");
@@ -212,8 +213,10 @@ std::unique_ptr<Sequence> Office() {
   return seq;
 }
 
-OdometryResult RunOdometry(const Sequence& seq, const std::string& estimator_block, double seconds = 0.5) {
-  const TrackerConfig cfg = TrackerConfig::FromString("estimator:\n" + estimator_block, "window_test.yaml");
+OdometryResult RunOdometry(const Sequence& seq, const std::string& estimator_block, double seconds = 0.5,
+                           const std::string& solver = "ceres") {
+  const TrackerConfig cfg = TrackerConfig::FromString(
+      "tracker:\n  solver: " + solver + "\nestimator:\n" + estimator_block, "window_test.yaml");
   OdometryOptions oo;
   oo.map_source = "gt";
   oo.t_stop_ns = seq.t_begin_ns() + SecToNs(seconds);
@@ -242,22 +245,79 @@ double MaxPoseDifference(const Trajectory& a, const Trajectory& b) {
 }
 
 TEST(SlidingWindow, WindowOfOneWithoutPriorsReproducesThePerFrameTracker) {
+  // Both solvers: the Ceres window against the per-frame Ceres tracker, the
+  // lean window against the per-frame lean tracker.
   const auto seq = Office();
-  const OdometryResult ref = RunOdometry(*seq, "  name: per_frame\n");
-  ASSERT_GT(ref.trajectory.size(), 40u);
-  for (const char* marg : {"schur", "fixed"}) {
-    const OdometryResult w = RunOdometry(
-        *seq,
-        std::string("  name: sliding_window\n  window: 1\n  motion_prior_weight: 0\n  marginalization: ") +
-            marg + "\n");
-    EXPECT_LT(MaxPoseDifference(ref.trajectory, w.trajectory), 1e-9) << marg;
-    ASSERT_EQ(ref.frames.size(), w.frames.size());
-    for (size_t i = 0; i < ref.frames.size(); ++i) {
-      EXPECT_EQ(ref.frames[i].iterations, w.frames[i].iterations);
-      EXPECT_EQ(ref.frames[i].points_inlier, w.frames[i].points_inlier);
-      EXPECT_EQ(ref.frames[i].lost, w.frames[i].lost);
+  for (const char* solver : {"ceres", "lean"}) {
+    const OdometryResult ref = RunOdometry(*seq, "  name: per_frame\n", 0.5, solver);
+    ASSERT_GT(ref.trajectory.size(), 40u);
+    for (const char* marg : {"schur", "fixed"}) {
+      const OdometryResult w = RunOdometry(
+          *seq,
+          std::string("  name: sliding_window\n  window: 1\n  motion_prior_weight: 0\n  marginalization: ") +
+              marg + "\n",
+          0.5, solver);
+      EXPECT_LT(MaxPoseDifference(ref.trajectory, w.trajectory), 1e-9) << solver << " " << marg;
+      ASSERT_EQ(ref.frames.size(), w.frames.size());
+      for (size_t i = 0; i < ref.frames.size(); ++i) {
+        EXPECT_EQ(ref.frames[i].iterations, w.frames[i].iterations) << solver << " " << i;
+        EXPECT_EQ(ref.frames[i].points_inlier, w.frames[i].points_inlier) << solver << " " << i;
+        EXPECT_EQ(ref.frames[i].lost, w.frames[i].lost) << solver << " " << i;
+      }
     }
   }
+}
+
+TEST(SlidingWindow, LeanWindowSolverTakesTheCeresWindowsSteps) {
+  // The same windows (window 5, schur and fixed, every factor on), solved by
+  // Ceres and by the lean window solver (solvers/window/lean_window.h):
+  // poses within 1e-6, iterations within one, frame by frame.
+  const WindowScene s;
+  for (const char* marg : {"schur", "fixed"}) {
+    SlidingWindowOptions o;
+    o.marginalization = marg;
+    o.pose_prior_sigma_m = 0.01;
+    o.pose_prior_sigma_deg = 1.0;
+    TrackerOptions tc = WindowTracker(), tl = WindowTracker();
+    tc.max_iterations = tl.max_iterations = 10;
+    tl.solver = "lean";
+    SlidingWindowEstimator ceres_est(o, tc), lean_est(o, tl);
+    std::mt19937 rng(3);
+    int max_iter_diff = 0;
+    double max_pose_diff = 0.0;
+    for (int k = 0; k < 14; ++k) {
+      const SemiDenseMap map = s.Map(k, 7);
+      const SE3 pred = Perturb(s.TrueWorldCam(k), &rng, 0.004, 0.004);
+      Frame fc = s.MakeFrame(k, map, pred), fl = s.MakeFrame(k, map, pred);
+      ceres_est.Estimate(map, s.cam, &fc);
+      lean_est.Estimate(map, s.cam, &fl);
+      ASSERT_TRUE(fc.tracked && fl.tracked) << marg << " " << k;
+      max_iter_diff = std::max(max_iter_diff, std::abs(fc.record.iterations - fl.record.iterations));
+      const std::vector<SE3> Wc = ceres_est.WindowPoses(), Wl = lean_est.WindowPoses();
+      ASSERT_EQ(Wc.size(), Wl.size());
+      for (size_t i = 0; i < Wc.size(); ++i)
+        max_pose_diff = std::max(max_pose_diff, (Wc[i] * Wl[i].inverse()).Log().cwiseAbs().maxCoeff());
+      EXPECT_NEAR(fc.record.cost_final, fl.record.cost_final, 1e-9 * fc.record.cost_final)
+          << marg << " " << k;
+    }
+    std::printf("%s: max pose difference %.2e, max iteration difference %d\n", marg, max_pose_diff,
+                max_iter_diff);
+    EXPECT_LT(max_pose_diff, 1e-6) << marg;
+    EXPECT_LE(max_iter_diff, 1) << marg;
+  }
+}
+
+TEST(SlidingWindow, LeanWindowThroughTheOdometryMatchesCeres) {
+  const auto seq = Office();
+  const std::string block = "  name: sliding_window\n";
+  const OdometryResult c = RunOdometry(*seq, block, 0.5, "ceres");
+  const OdometryResult l = RunOdometry(*seq, block, 0.5, "lean");
+  ASSERT_GT(c.trajectory.size(), 40u);
+  EXPECT_EQ(c.lost_frames, l.lost_frames);
+  EXPECT_LT(MaxPoseDifference(c.trajectory, l.trajectory), 1e-6);
+  ASSERT_EQ(c.frames.size(), l.frames.size());
+  for (size_t i = 0; i < c.frames.size(); ++i)
+    EXPECT_LE(std::abs(c.frames[i].iterations - l.frames[i].iterations), 1) << i;
 }
 
 double MeanTransError(const Sequence& seq, const Trajectory& est) {
