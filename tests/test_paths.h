@@ -9,8 +9,8 @@
 #pragma once
 
 namespace evtrack::test_paths {
-const char* SourceDir();  // absolute path of the checkout, no trailing '/'
-const char* BinaryDir();  // absolute path of the build tree, no trailing '/'
+const char* SourceDir();      // absolute path of the checkout, no trailing '/'
+const char* BinaryDir();      // absolute path of the build tree, no trailing '/'
 const char* EvtrackBinary();  // the evtrack program under test (apps_tests only)
 }  // namespace evtrack::test_paths
 
