@@ -328,8 +328,9 @@ TEST(TimeSurface, LongStreamsAcrossOriginMovesMatchTheClosedForm) {
       } else {
         ASSERT_TRUE(got == last[k] || got == TimeSurface::kNever) << k;  // or forgotten when > 2^30 ns old
       }
-      const double age = NsToSec(tq - last[k]);
-      if (last[k] == TimeSurface::kNever || age > 24 * 0.03 + 1e-6) {
+      // kNever is INT64_MIN: no age for a pixel that never fired (tq - kNever overflows).
+      const double age = last[k] == TimeSurface::kNever ? 1e300 : NsToSec(tq - last[k]);
+      if (age > 24 * 0.03 + 1e-6) {
         ASSERT_EQ(I[k], 0.f) << "chunk " << chunk << " px " << k;
       } else if (age < 24 * 0.03 - 1e-6) {
         const double expected = 255.0 * std::exp(-age / 0.03);
