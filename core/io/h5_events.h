@@ -79,9 +79,10 @@ class Handle {
 // filter pipeline, and, per chunk as reads reach it (its filter mask and
 // stored size, H5Dget_chunk_info_by_coord), which filter decodes it last:
 // the pipeline's head, or the first filter after an optional head that was
-// skipped when the chunk was written (it did not shrink it), or none (every
-// filter skipped: the chunk is stored as it is, and must then have the
-// chunk's size). A read across chunks decoded last by different filters is
+// skipped when the chunk was written (it did not shrink it), or none (no
+// pipeline, or every filter skipped: the chunk is stored as it is, and must
+// then have the chunk's size, which libhdf5 would otherwise trust and
+// allocate). A read across chunks decoded last by different filters is
 // refused (a file with two compressing filters, the first skipped in some
 // chunks only). For one open dataset and one thread.
 class ReadPlan {

@@ -303,7 +303,7 @@ ReadPlan::ReadPlan(Id ds) {
     filters_.push_back(static_cast<int>(
         H5Pget_filter2(dcpl.get(), static_cast<unsigned>(i), &fl, &nelmts, nullptr, 0, nullptr, &config)));
   }
-  if (!filters_.empty() && chunks <= kMaxCachedChunks) last_filter_.assign(chunks, kUnknown);
+  if (chunks <= kMaxCachedChunks) last_filter_.assign(chunks, kUnknown);
   chunked_ = true;
   ok_ = true;
 }
@@ -335,7 +335,11 @@ uint8_t ReadPlan::ChunkVerdict(Id ds, const uint64_t* coord) {
 
 int ReadPlan::Expect(Id ds, Id file_space, int* head) {
   *head = -1;
-  if (!chunked_ || filters_.empty()) return 0;
+  // Unfiltered chunks are checked too: each stored one must have the chunk's
+  // size. libhdf5 trusts the index's size and allocates it (a damaged index
+  // declaring 1.6 GB for a 40-element chunk made H5Dread allocate 1.6 GB:
+  // tests/fuzz/regressions/tumvie/oom-hdf5-damaged-chunk-index).
+  if (!chunked_) return 0;
   const size_t rank = chunk_.size();
   hsize_t lo[H5S_MAX_RANK], hi[H5S_MAX_RANK];
   if (file_space == H5S_ALL) {

@@ -18,6 +18,7 @@
 #include "core/io/h5_filters.h"
 #include "core/io/project_calib.h"
 #include "core/time.h"
+#include "tests/test_files.h"
 
 namespace evtrack {
 namespace {
@@ -26,19 +27,8 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-std::string TempDir(const std::string& tag) {
-  const fs::path p = fs::temp_directory_path() / ("evtrack_fmt_" + tag + "_" + std::to_string(getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
-
-std::string ReadBytes(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string TempDir(const std::string& tag) { return test_files::FreshTempDir("fmt_" + tag); }
+using test_files::ReadBytes;
 
 // Whole-microsecond events from an epoch-scale start, with bursts and gaps.
 EventStream RandomEvents(size_t n, int64_t t0_ns, uint64_t seed, int width = 346, int height = 260) {

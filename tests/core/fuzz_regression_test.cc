@@ -4,6 +4,7 @@
 // through the harnesses).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <sys/resource.h>
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -18,6 +19,7 @@
 #endif
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "core/io/aedat4.h"
@@ -135,6 +137,41 @@ TEST(FuzzRegression, Aedat4ZstdFrameClaimingHugeContentDoesNotAllocateIt) {
   const uint8_t single[] = {0x28, 0xb5, 0x2f, 0xfd, 0xe0, 0x5b, 0xea, 0xfc, 0x04, 0, 0, 0, 0, 0};
   EXPECT_FALSE(DecompressAedat4(3, single, sizeof(single), "f.aedat4", &out).ok());
   EXPECT_LT(PeakRssKiB() - before, 64 * 1024) << "peak RSS grew by more than 64 MiB";
+}
+
+TEST(FuzzRegression, UnfilteredChunkWhoseIndexClaimsHugeSizeIsRefusedWithoutAllocatingIt) {
+  // A TUM-VIE events file (no filters) whose chunk index gives events/y's one
+  // 80-byte chunk a stored size of 1601531241 bytes: libhdf5 trusted it and
+  // allocated 1.6 GB inside H5Dread (fuzz_tumvie, scripts/test's 5-s run).
+  // h5::ReadPlan now checks unfiltered chunks' stored sizes too.
+  LeakCheckOff off;
+  const std::string p = Regression("tumvie/oom-hdf5-damaged-chunk-index");
+  const long before = PeakRssKiB();
+  H5EventLayout tumvie;
+  tumvie.t_offset.clear();
+  std::unique_ptr<H5EventReader> r;
+  Status s = H5EventReader::Open(p, tumvie, &r);
+  if (s.ok()) {
+    EventStream ev;
+    s = r->ReadUntil(std::numeric_limits<int64_t>::max(), &ev);
+  }
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr(p + ": cannot read dataset 'events/y' at element 0"));
+  EXPECT_LT(PeakRssKiB() - before, 64 * 1024) << "peak RSS grew by more than 64 MiB";
+  // The read above fails either way (libhdf5 then finds the chunk short); what
+  // keeps it from allocating 1.6 GB (untouched, so not in the RSS) is the
+  // plan refusing the chunk before H5Dread.
+  h5::Handle file, ds;
+  ASSERT_TRUE(h5::OpenFileReadOnly(p, &file).ok());
+  ASSERT_TRUE(h5::OpenDataset(file.get(), p, "events/y", &ds).ok());
+  h5::ReadPlan plan(ds.get());
+  ASSERT_TRUE(plan.ok());
+  int head = 0;
+  EXPECT_LT(plan.Expect(ds.get(), H5S_ALL, &head), 0);
+  ASSERT_TRUE(h5::OpenDataset(file.get(), p, "events/x", &ds).ok());  // its chunk is intact
+  h5::ReadPlan x_plan(ds.get());
+  EXPECT_EQ(x_plan.Expect(ds.get(), H5S_ALL, &head), 0);
+  EXPECT_EQ(head, -1);
 }
 
 TEST(FuzzRegression, M3edNonFiniteExtrinsicsAreAnErrorNotAnAbort) {

@@ -17,6 +17,7 @@
 #include "core/io/sim_folder.h"
 #include "core/sim/simulator.h"
 #include "core/time.h"
+#include "tests/test_files.h"
 
 namespace evtrack {
 namespace sim {
@@ -25,19 +26,8 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-std::string TempDir(const std::string& tag) {
-  const fs::path p = fs::temp_directory_path() / ("evtrack_simseq_" + tag + "_" + std::to_string(getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
-
-std::string ReadBytes(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string TempDir(const std::string& tag) { return test_files::FreshTempDir("simseq_" + tag); }
+using test_files::ReadBytes;
 
 // A small, short version of a catalogue sequence (quarter resolution).
 SimulatorOptions Small(double duration_s, uint64_t seed) {
