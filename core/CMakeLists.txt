@@ -8,3 +8,7 @@ evtrack_module(NAME core DIRS eval
 target_include_directories(evtrack_core PRIVATE ${OpenCV_INCLUDE_DIRS})
 add_subdirectory(sim)
 add_subdirectory(io)
+# ProjectRectifiedBatch (the lean linearisation's and the point selection's
+# projection pass) vectorises at -O3, in AVX2 / AVX-512 clones that round as
+# the baseline does (-ffp-contract=off; -fno-trapping-math for the selects).
+set_source_files_properties(projection.cc PROPERTIES COMPILE_OPTIONS "-O3;-fno-trapping-math;-ffp-contract=off")

@@ -403,46 +403,22 @@ struct LinearizeScratch {
   }
 };
 
-// Per point: p = R p_ref + t; the pixel by core/projection.h's formula (same
-// operation order as ProjectRectified; u = v = 0 behind the camera); inb =
-// in front and inside [0, w-1] x [0, h-1] (TrackingImage::IsValid without
-// the mask), mask_idx = its nearest pixel (IsValid's rounding; 0 if not
-// inb); the bicubic cell: base index of the 4x4 taps and fractions, interior
-// = inb and TrackingImage::IsInterior (the others are sampled by Sample
-// afterwards; their cell is a dummy in-range one).
+// The bicubic cell of every point from its pixel (u, v) and inb
+// (core/projection.h's ProjectRectifiedBatch: u = v = 0 if not inb): base
+// index of the 4x4 taps and fractions; interior = inb and
+// TrackingImage::IsInterior (the others are sampled by Sample afterwards;
+// their cell is a dummy in-range one).
 EVTRACK_LIN_CLONES
-void ProjectCells(const double* __restrict pref, int n, const double* Rm, const double* tv, double fx,
-                  double fy, double cx, double cy, int w, int h, double* __restrict px, double* __restrict py,
-                  double* __restrict pz, double* __restrict u, double* __restrict v, double* __restrict fu,
-                  double* __restrict fv, int32_t* __restrict base, int32_t* __restrict mask_idx,
-                  uint8_t* __restrict inb, uint8_t* __restrict interior) {
-  const double wm1 = w - 1.0, hm1 = h - 1.0;
+void BicubicCells(int n, int w, int h, const double* __restrict u, const double* __restrict v,
+                  const uint8_t* __restrict inb, int32_t* __restrict base, double* __restrict fu,
+                  double* __restrict fv, uint8_t* __restrict interior) {
   for (int i = 0; i < n; ++i) {
-    const double a = pref[3 * i], b = pref[3 * i + 1], c = pref[3 * i + 2];
-    // Eigen's R * p (column-major R) + t, in its order of operations.
-    const double x = Rm[0] * a + Rm[3] * b + Rm[6] * c + tv[0];
-    const double y = Rm[1] * a + Rm[4] * b + Rm[7] * c + tv[1];
-    const double z = Rm[2] * a + Rm[5] * b + Rm[8] * c + tv[2];
-    const bool front = z >= kMinDepth;
-    const double iz = 1.0 / (front ? z : 1.0);
-    const double uu = front ? fx * x * iz + cx : 0.0;
-    const double vv = front ? fy * y * iz + cy : 0.0;
-    px[i] = x;
-    py[i] = y;
-    pz[i] = z;
-    u[i] = uu;
-    v[i] = vv;
-    const bool in = front && uu >= 0.0 && vv >= 0.0 && uu <= wm1 && vv <= hm1;
-    const double us = in ? uu : 0.0, vs = in ? vv : 0.0;  // no conversion of NaN / huge values
-    const int xi = static_cast<int>(us + 0.5), yi = static_cast<int>(vs + 0.5);
-    mask_idx[i] = yi * w + xi;
-    const double cu = std::floor(us), cv = std::floor(vs);
+    const double cu = std::floor(u[i]), cv = std::floor(v[i]);
     const int col = static_cast<int>(cu), row = static_cast<int>(cv);
-    const bool inter = in && col >= 1 && row >= 1 && col + 2 < w && row + 2 < h;
+    const bool inter = inb[i] != 0 && col >= 1 && row >= 1 && col + 2 < w && row + 2 < h;
     base[i] = inter ? (row - 1) * w + (col - 1) : 0;
-    fu[i] = inter ? us - cu : 0.0;
-    fv[i] = inter ? vs - cv : 0.0;
-    inb[i] = in ? 1 : 0;
+    fu[i] = inter ? u[i] - cu : 0.0;
+    fv[i] = inter ? v[i] - cv : 0.0;
     interior[i] = inter ? 1 : 0;
   }
 }
@@ -665,12 +641,19 @@ void LinearizeAlignment(const TrackingImage& image, const PinholeCamera& cam,
   const bool normal = options.normal;
   const int bs = normal ? options.canonical_batch_size : 0;
   const int w = image.width();
-  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "packed Vector3d");
-  // points_ref may be null when n == 0 (an empty vector's data()).
-  ProjectCells(n > 0 ? points_ref->data() : nullptr, n, R.data(), t.data(), cam.fx, cam.fy, cam.cx, cam.cy, w,
-               image.height(), sc.px.data(), sc.py.data(), sc.pz.data(), sc.u.data(), sc.v.data(),
-               sc.fu.data(), sc.fv.data(), sc.base.data(), sc.mask_idx.data(), sc.inb.data(),
-               sc.interior.data());
+  // p_cam, pixel, nearest pixel and bounds (core/projection.h), then the
+  // bicubic cells.
+  ProjectedPoints proj;
+  proj.x = sc.px.data();
+  proj.y = sc.py.data();
+  proj.z = sc.pz.data();
+  proj.u = sc.u.data();
+  proj.v = sc.v.data();
+  proj.pixel = sc.mask_idx.data();
+  proj.inside = sc.inb.data();
+  ProjectRectifiedBatch(points_ref, static_cast<size_t>(n), R, t, cam, w, image.height(), proj);
+  BicubicCells(n, w, image.height(), sc.u.data(), sc.v.data(), sc.inb.data(), sc.base.data(), sc.fu.data(),
+               sc.fv.data(), sc.interior.data());
   int border = 0;
   const int valid = MaskTest(n, image.valid().data(), sc.mask_idx.data(), sc.inb.data(), sc.interior.data(),
                              sc.ok.data(), &border);

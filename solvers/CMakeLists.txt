@@ -4,11 +4,6 @@
 # no reader. The sweep machinery (study/) is a target of its own.
 evtrack_module(NAME solvers DIRS vo mapping window DEPS evtrack::costs PRIVATE_DEPS ${OpenCV_LIBS})
 target_include_directories(evtrack_solvers PRIVATE ${OpenCV_INCLUDE_DIRS})
-# SelectMapPoints' projection pass vectorises at -O3, in AVX2 / AVX-512 clones
-# that round as the baseline does (-ffp-contract=off; -fno-trapping-math for
-# the selects).
-set_source_files_properties(point_selection.cc PROPERTIES COMPILE_OPTIONS
-                            "-O3;-fno-trapping-math;-ffp-contract=off")
 # The mapper's per-event candidate loop vectorises at -O3 (bench_mapper).
 set_source_files_properties(mapping/block_matching.cc PROPERTIES COMPILE_OPTIONS "-O3")
 add_subdirectory(study)
