@@ -16,14 +16,13 @@ namespace {
 #define EVTRACK_PROJECT_INLINE inline
 #endif
 
-// Point i at p[kStride * i .. + 2]: a packed Vector3d array (kStride 3),
-// which the compiler vectorises in place.
-template <size_t kStride>
-struct StridedPoints {
+// Point i at p[3 i .. 3 i + 2]: a packed Vector3d array, which the compiler
+// vectorises in place.
+struct PackedPoints {
   const double* __restrict p;
-  double a(size_t i) const { return p[kStride * i]; }
-  double b(size_t i) const { return p[kStride * i + 1]; }
-  double c(size_t i) const { return p[kStride * i + 2]; }
+  double a(size_t i) const { return p[3 * i]; }
+  double b(size_t i) const { return p[3 * i + 1]; }
+  double c(size_t i) const { return p[3 * i + 2]; }
 };
 // Structure of arrays.
 struct SoaPoints {
@@ -47,6 +46,8 @@ EVTRACK_PROJECT_INLINE void ProjectBody(Points in, size_t n, const double* __res
   const double wm1 = w - 1.0, hm1 = h - 1.0;
   for (size_t i = 0; i < n; ++i) {
     const double a = in.a(i), b = in.b(i), c = in.c(i);
+    // Eigen's R * p (column-major R) + t, in its order of operations
+    // (core/projection.h).
     const double x = Rm[0] * a + Rm[3] * b + Rm[6] * c + tv[0];
     const double y = Rm[1] * a + Rm[4] * b + Rm[7] * c + tv[1];
     const double z = Rm[2] * a + (Rm[5] * b + Rm[8] * c) + tv[2];
@@ -78,10 +79,9 @@ struct MapPoints {
 };
 
 template <bool kCam, bool kUv>
-EVTRACK_PROJECT_INLINE void Project(StridedPoints<3> in, size_t n, const double* Rm, const double* tv,
-                                    double fx, double fy, double cx, double cy, int w, int h, double* xo,
-                                    double* yo, double* zo, double* uo, double* vo, int32_t* pixel,
-                                    uint8_t* inside) {
+EVTRACK_PROJECT_INLINE void Project(PackedPoints in, size_t n, const double* Rm, const double* tv, double fx,
+                                    double fy, double cx, double cy, int w, int h, double* xo, double* yo,
+                                    double* zo, double* uo, double* vo, int32_t* pixel, uint8_t* inside) {
   ProjectBody<kCam, kUv>(in, n, Rm, tv, fx, fy, cx, cy, w, h, xo, yo, zo, uo, vo, pixel, inside);
 }
 
@@ -152,7 +152,7 @@ void Dispatch(In in, size_t n, const Eigen::Matrix3d& R, const Eigen::Vector3d& 
 void ProjectRectifiedBatch(const Eigen::Vector3d* points, size_t n, const Eigen::Matrix3d& R,
                            const Eigen::Vector3d& t, const PinholeCamera& cam, int width, int height,
                            const ProjectedPoints& out) {
-  Dispatch(StridedPoints<3>{n > 0 ? points->data() : nullptr}, n, R, t, cam, width, height, out);
+  Dispatch(PackedPoints{n > 0 ? points->data() : nullptr}, n, R, t, cam, width, height, out);
 }
 
 void ProjectRectifiedBatch(const MapPoint* points, size_t n, const Eigen::Matrix3d& R,
