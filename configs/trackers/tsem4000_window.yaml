@@ -76,4 +76,4 @@ gt_map:
   max_depth_m: 1000.0
   max_depth_offset_s: 0.03
   min_events_per_pixel: 1
-  pose_at: depth_frame  # depth_frame (each pixel at the depth frame's pose) | event (at its latest event: no map lag; docs/lag.md)
+  pose_at: event        # event (each pixel at the pose of its latest event: the truthful map; chosen by the numbers: README "Lag") | depth_frame (at the depth frame's pose, ESVO's; lags the map)
