@@ -27,7 +27,7 @@ void Validate(const EventMapOptions& o, std::string* key, std::string* why) {
     *why = "must be rate or every_n, got '" + o.trigger + "'";
   } else if (LagCompensation l; !ParseLagCompensation(o.lag_compensation, &l)) {
     *key = "lag_compensation";
-    *why = "must be none, predict, warp or warp_point; got '" + o.lag_compensation + "'";
+    *why = "must be none, predict, warp, warp_point or predict_age; got '" + o.lag_compensation + "'";
   } else if (LagCompensationOffsetFree(l)) {
     *key = "lag_compensation";
     *why = "'" + o.lag_compensation +

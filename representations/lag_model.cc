@@ -23,6 +23,10 @@ bool ParseLagCompensation(const std::string& name, LagCompensation* out) {
     *out = LagCompensation::kOffsetFree;
   } else if (name == "offset_free_predict") {
     *out = LagCompensation::kOffsetFreePredict;
+  } else if (name == "predict_age") {
+    *out = LagCompensation::kPredictAge;
+  } else if (name == "offset_free_predict_age") {
+    *out = LagCompensation::kOffsetFreePredictAge;
   } else {
     return false;
   }
@@ -30,7 +34,8 @@ bool ParseLagCompensation(const std::string& name, LagCompensation* out) {
 }
 
 std::string LagCompensationNames() {
-  return "none, predict, warp, warp_point, offset_free or offset_free_predict";
+  return "none, predict, warp, warp_point, offset_free, offset_free_predict, predict_age or "
+         "offset_free_predict_age";
 }
 
 bool LagCompensationInTracker(LagCompensation mode) {
@@ -38,11 +43,17 @@ bool LagCompensationInTracker(LagCompensation mode) {
 }
 
 bool LagCompensationPredicts(LagCompensation mode) {
-  return mode == LagCompensation::kPredict || mode == LagCompensation::kOffsetFreePredict;
+  return mode == LagCompensation::kPredict || mode == LagCompensation::kOffsetFreePredict ||
+         LagCompensationMeasuresAge(mode);
+}
+
+bool LagCompensationMeasuresAge(LagCompensation mode) {
+  return mode == LagCompensation::kPredictAge || mode == LagCompensation::kOffsetFreePredictAge;
 }
 
 bool LagCompensationOffsetFree(LagCompensation mode) {
-  return mode == LagCompensation::kOffsetFree || mode == LagCompensation::kOffsetFreePredict;
+  return mode == LagCompensation::kOffsetFree || mode == LagCompensation::kOffsetFreePredict ||
+         mode == LagCompensation::kOffsetFreePredictAge;
 }
 
 double OffsetFreeLagS(double normal_speed_px_s, double decay_s) {

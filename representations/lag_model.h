@@ -51,18 +51,45 @@ namespace evtrack {
 //               lag: the newest pixel that fired at an edge is, at a uniform
 //               phase of the edge within it, half a pixel of normal motion
 //               behind the edge (OffsetFreeLagS).
-enum class LagCompensation { kNone, kPredict, kWarp, kWarpPoint, kOffsetFree, kOffsetFreePredict };
+//   predict_age as predict, but the lag is not modelled: it is read off the
+//               image's own clock after the solve: the time since the edge
+//               that fired the newest event near each point was where the
+//               solved pose puts the point (the time surface's
+//               NewestEventNear, extrapolated with the point's image motion;
+//               with a map placed at its events' poses, gt_map.pose_at:
+//               event, the solved pose is the camera at that time), the
+//               weighted median over the points, weight = the squared image
+//               speed along the edge normal (solvers/vo/lag_compensation.h
+//               MeasureLag); any representation (the EM reads the time
+//               surface's clock);
+//   offset_free_predict_age  the offset-free image, and predict_age.
+enum class LagCompensation {
+  kNone,
+  kPredict,
+  kWarp,
+  kWarpPoint,
+  kOffsetFree,
+  kOffsetFreePredict,
+  kPredictAge,
+  kOffsetFreePredictAge
+};
 bool ParseLagCompensation(const std::string& name, LagCompensation* out);
 // The names ParseLagCompensation accepts, for error messages: "none, predict,
-// warp, warp_point or offset_free".
+// warp, ... or offset_free_predict_age".
 std::string LagCompensationNames();
 // True for the modes the tracker applies (predict, warp, warp_point,
-// offset_free_predict: they need the tracked velocity); false for none and
-// for offset_free, which is a change of the image only.
+// offset_free_predict and the *_age modes: they need the tracked velocity);
+// false for none and for offset_free, which is a change of the image only.
 bool LagCompensationInTracker(LagCompensation mode);
-// predict and offset_free_predict: the solved pose is predicted to the frame time.
+// predict, offset_free_predict and the *_age modes: the solved pose is
+// predicted to the frame time.
 bool LagCompensationPredicts(LagCompensation mode);
-// offset_free and offset_free_predict: the time surface's image is offset-free.
+// predict_age and offset_free_predict_age: the lag is measured after the
+// solve from the events' ages (solvers/vo/lag_compensation.h MeasureLag),
+// not modelled before it.
+bool LagCompensationMeasuresAge(LagCompensation mode);
+// offset_free, offset_free_predict and offset_free_predict_age: the time
+// surface's image is offset-free.
 bool LagCompensationOffsetFree(LagCompensation mode);
 
 // The lag [s] of the offset-free TS minimum behind an edge of normal speed

@@ -77,6 +77,14 @@ class Representation {
     (void)normal_speed_px_s;
     return 0.0;
   }
+  // The newest event near rectified position (u, v) at time t_ns: its pixel
+  // and its age [s] (the image's own clock, lag_compensation *_age). False
+  // where it keeps none (default: no clock; the time surface has one).
+  virtual bool NewestEventNear(double u, double v, int64_t t_ns, double* x_px, double* y_px,
+                               double* age_s) const {
+    (void)u, (void)v, (void)t_ns, (void)x_px, (void)y_px, (void)age_s;
+    return false;
+  }
   // How the tracker compensates that lag (option lag_compensation).
   virtual LagCompensation lag_compensation() const { return LagCompensation::kNone; }
   // Events passed to AddEvents so far (all of them, used or not).

@@ -149,6 +149,28 @@ void TimeSurface::Reset() {
   has_origin_ = false;
 }
 
+bool TimeSurface::NewestEventNear(double u, double v, int64_t t_ns, double* x_px, double* y_px,
+                                  double* age_s) const {
+  if (!(u > -1 && v > -1 && u < rect_.width() && v < rect_.height())) return false;
+  const int xc = static_cast<int>(std::floor(u)), yc = static_cast<int>(std::floor(v));
+  const double max_age_s = options_.decay_s * std::log(255.0 / kOffsetFreeMinValue);
+  bool found = false;
+  for (int dy = -1; dy <= 2; ++dy)
+    for (int dx = -1; dx <= 2; ++dx) {
+      const int x = xc + dx, y = yc + dy;
+      if (x < 0 || y < 0 || x >= rect_.width() || y >= rect_.height()) continue;
+      const int64_t tl = last_t_ns(x, y);
+      if (tl == kNever) continue;
+      const double age = 1e-9 * static_cast<double>(t_ns - tl);
+      if (age < 0 || age > max_age_s || (found && age >= *age_s)) continue;
+      *age_s = age;
+      *x_px = x;
+      *y_px = y;
+      found = true;
+    }
+  return found;
+}
+
 int64_t TimeSurface::last_t_ns(int x, int y) const {
   const int32_t tl = t_last_ticks_[static_cast<size_t>(y) * rect_.width() + x];
   return tl == kNeverTick ? kNever : t_origin_ns_ + tl * tick_ns_;

@@ -94,6 +94,12 @@ class TimeSurface : public Representation {
   std::shared_ptr<const TrackingImage> BuildPositiveImage(int64_t t_ns) override;
   // TimeSurfaceLagS at the options' decay and blur (tabulated).
   double ExpectedLagS(double normal_speed_px_s) const override;
+  // The newest event among the pixels of the 4x4 the bicubic sampler reads
+  // at (u, v) that hold one (positive value >= kOffsetFreeMinValue: age <=
+  // decay ln(255 / kOffsetFreeMinValue)): its pixel and its age t_ns -
+  // t_last; false if none holds one.
+  bool NewestEventNear(double u, double v, int64_t t_ns, double* x_px, double* y_px,
+                       double* age_s) const override;
   LagCompensation lag_compensation() const override { return lag_compensation_; }
   uint64_t events_added() const override { return events_added_; }
   int width() const override { return rect_.width(); }

@@ -20,6 +20,9 @@
 //               and reports T_world_cam(t) = T_solved Exp(d_median xi)
 //               (offset_free_predict: the same, with the offset-free TS's
 //               ExpectedLagS; the median over a subsample, kLagMedianPoints).
+//   predict_age, offset_free_predict_age  the same prediction, with the lag
+//               measured after the solve (MeasureLag): the age of the latest
+//               events where the solved pose puts the points.
 #include <Eigen/Core>
 #include <cstddef>
 #include <vector>
@@ -61,7 +64,8 @@ constexpr int64_t kLagTwistMinBaselineNs = 50'000'000;  // 50 ms
 Vector6d LagTwistFromHistory(const PoseHistory& history);
 
 // The lags of *points_ref (reference frame of T_cur_ref) and, for warp /
-// warp_point, the points moved by them.
+// warp_point, the points moved by them. Nothing for the *_age modes
+// (MeasureLag, after the solve).
 // `image` is the representation's last built image (the normal direction);
 // `representation` gives ExpectedLagS. Points behind the camera or
 // projecting outside the image are left as they are.
@@ -69,5 +73,28 @@ LagCompensationResult CompensateLag(LagCompensation mode, const Representation& 
                                     const TrackingImage& image, const PinholeCamera& cam,
                                     const SE3& T_cur_ref, const Vector6d& xi_per_s,
                                     std::vector<Eigen::Vector3d>* points_ref);
+
+// predict_age / offset_free_predict_age: the lag of the solved pose read off
+// the image's own clock. Each of the subsampled points (every k-th,
+// k = max(1, points / kLagMedianPoints)) is projected with the SOLVED
+// T_cur_ref to (u, v); `clock` (the time surface) gives the newest event
+// near it, at pixel n, a ago (Representation::NewestEventNear); the edge
+// that fired there moves by flow = d(u, v)/d(lag) (the camera's twist
+// xi_per_s: pixels per second of lag, backwards in time), so it was at (u, v)
+//     lag = a + ((u, v) - n) . flow / |flow|^2
+// ago (< 0 if it has not got there yet). With the map placed at its events'
+// poses (gt_map.pose_at: event) the pose that puts the point at (u, v) is the
+// camera at that time. Each point weighs the square of its image speed along
+// the edge normal (`image`'s gradient): the pixels a time shift moves it by,
+// so a point on an edge parallel to the motion, whose age says nothing about
+// the pose's time, weighs nothing. lag_median_s is the weighted median
+// (WeightedMedian); points_moved the points with an age.
+LagCompensationResult MeasureLag(const Representation& clock, const TrackingImage& image,
+                                 const PinholeCamera& cam, const SE3& T_cur_ref, const Vector6d& xi_per_s,
+                                 const std::vector<Eigen::Vector3d>& points_ref, int64_t t_ns);
+
+// The weighted median of values (weights >= 0, not all 0): the smallest value
+// whose cumulative weight reaches half the total (sorts a copy). 0 if empty.
+double WeightedMedian(const std::vector<double>& values, const std::vector<double>& weights);
 
 }  // namespace evtrack

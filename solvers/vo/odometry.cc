@@ -349,6 +349,14 @@ Status Odometry::Tick(int64_t t, const Frame** frame_out) {
   rec.representation = RepresentationKindName(f.kind);
   rec.solve_ms = select_ms;
   estimator_->Estimate(map_, rig_.rectified, &f);
+  if (f.tracked && LagCompensationMeasuresAge(lag_mode)) {
+    // predict_age: the lag read off the TS's clock where the solved pose puts
+    // the points (T_world_ref = T_world_cam_init T_cur_ref_init).
+    timer.Restart();
+    const SE3 T_cur_ref = f.T_world_cam.inverse() * f.T_world_cam_init * f.T_cur_ref_init;
+    lag = MeasureLag(*ts_, *f.image(), rig_.rectified, T_cur_ref, xi_per_s, f.points_ref, t);
+    rec.solve_ms += timer.ElapsedMs();
+  }
 
   ++n_solved_;
   sum_solve_ += rec.solve_ms;

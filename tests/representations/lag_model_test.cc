@@ -153,6 +153,42 @@ TEST(LagModel, OffsetFreeTimeSurfaceMinimumSitsAtTheEdge) {
   }
 }
 
+TEST(LagModel, NewestEventNearTheOffsetFreeMinimumIsTheEdgesNewestColumn) {
+  // lag_compensation *_age reads the TS's clock where the solved points sit
+  // (solvers/vo/lag_compensation.h MeasureLag): around the offset-free
+  // minimum the newest event is the newest column the edge crossed (330),
+  // (x_e - 330) / v ago, whatever the phase and speed.
+  const StereoRig rig = test::SmallRig(kW, kH);
+  TimeSurfaceOptions o;
+  o.lag_compensation = "offset_free_predict_age";
+  for (double v : {30.0, 100.0, 300.0, 1000.0}) {
+    TimeSurface ts(rig, CameraSide::kLeft, o);
+    const EventStream s = MovingEdge(v, 340);
+    size_t fed = 0;
+    for (int k = 0; k < 25; ++k) {
+      const double x_e = 330.0 + k / 25.0;
+      const int64_t t = static_cast<int64_t>(std::llround(x_e / v * 1e9));
+      const size_t upto = s.UpperBound(t);
+      if (upto > fed) ts.AddEvents(s.SliceIndex(fed, upto));
+      fed = upto;
+      const double x_min = MinimumColumn(*ts.Build(t), x_e - 6, x_e + 4);
+      double x = -1, y = -1, age = -1;
+      ASSERT_TRUE(ts.NewestEventNear(x_min, kH / 2, t, &x, &y, &age)) << v << " " << k;
+      EXPECT_EQ(x, 330.0) << v << " " << k;
+      EXPECT_NEAR(age, (x_e - 330.0) / v, 2e-9) << v << " " << k;
+      // Far ahead of the edge (no event in the 4x4): none.
+      EXPECT_FALSE(ts.NewestEventNear(x_e + 4, kH / 2, t, &x, &y, &age));
+    }
+  }
+  // A pixel older than ln(510) decays holds no event (the 8-bit TS's 0).
+  TimeSurface ts(rig, CameraSide::kLeft, o);
+  ts.AddEvents(MovingEdge(100.0, 11).All());  // column 10 at 0.1 s
+  double x, y, age;
+  EXPECT_TRUE(ts.NewestEventNear(10.2, kH / 2, 100'000'000 + 180'000'000, &x, &y, &age));  // 180 ms
+  EXPECT_NEAR(age, 0.18, 1e-9);
+  EXPECT_FALSE(ts.NewestEventNear(10.2, kH / 2, 100'000'000 + 190'000'000, &x, &y, &age));  // 190 ms
+}
+
 TEST(LagModel, EventMapCentreLagsByHalfItsWindow) {
   // A band of 2..4 columns (about the blur's width) has one minimum, at its
   // centre: W / 2 behind the newest event. A wider band is flat inside (every
@@ -241,6 +277,20 @@ TEST(LagModel, RepresentationsReportTheirLagAndCheckTheOption) {
   EXPECT_FALSE(LagCompensationInTracker(LagCompensation::kNone));
   EXPECT_TRUE(LagCompensationInTracker(LagCompensation::kPredict));
   EXPECT_EQ(TimeSurfaceOptions().lag_compensation, "none");
+  // The *_age modes: predict, measured after the solve; the TS's is offset-free.
+  for (const char* name : {"predict_age", "offset_free_predict_age"}) {
+    LagCompensation l;
+    ASSERT_TRUE(ParseLagCompensation(name, &l)) << name;
+    EXPECT_TRUE(LagCompensationPredicts(l) && LagCompensationMeasuresAge(l) && LagCompensationInTracker(l));
+    EXPECT_EQ(LagCompensationOffsetFree(l), std::string(name) == "offset_free_predict_age");
+    EXPECT_NE(LagCompensationNames().find(name), std::string::npos);
+  }
+  EXPECT_FALSE(LagCompensationMeasuresAge(LagCompensation::kOffsetFreePredict));
+  eo.lag_compensation = "predict_age";  // the EM reads the TS's clock
+  EXPECT_TRUE(eo.Check(&why)) << why;
+  eo.lag_compensation = "offset_free_predict_age";
+  EXPECT_FALSE(eo.Check(&why));
+  EXPECT_NE(why.find("time surface"), std::string::npos) << why;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/projection.h"
+#include "representations/time_surface.h"
 #include "synthetic_scene.h"
 
 namespace evtrack {
@@ -132,6 +133,58 @@ TEST(LagCompensation, PredictTakesTheMedianOverASubsample) {
   const LagCompensationResult all =
       CompensateLag(LagCompensation::kWarp, rep, *Ramp(0, 1), cam, SE3(), xi, &pts);
   EXPECT_EQ(all.points_moved, 2000);
+}
+
+TEST(LagCompensation, WeightedMedianOfKnownValues) {
+  EXPECT_EQ(WeightedMedian({3.0, 1.0, 2.0}, {1.0, 1.0, 1.0}), 2.0);
+  EXPECT_EQ(WeightedMedian({3.0, 1.0, 2.0}, {5.0, 1.0, 1.0}), 3.0);  // 3 holds most of the weight
+  EXPECT_EQ(WeightedMedian({3.0, 1.0, 2.0}, {0.0, 1.0, 0.0}), 1.0);  // weight 0 says nothing
+  EXPECT_EQ(WeightedMedian({1.0, 2.0}, {1.0, 1.0}), 1.0);            // the lower at an even split
+  EXPECT_EQ(WeightedMedian({}, {}), 0.0);
+}
+
+// predict_age: MeasureLag on the real TimeSurface of a vertical edge moving
+// at v px/s (column c fires at c / v; the camera translating along -x at
+// depth 1 m moves the image so): points where the edge was d ago give lag d,
+// whatever the edge's phase within its pixel, behind the newest column
+// (read behind it) and ahead of it (extrapolated, d < 0 ahead of the edge).
+TEST(LagCompensation, MeasureLagIsTheTimeSinceTheEdgeWasWhereThePointsLand) {
+  constexpr int kW = 420, kH = 24;
+  const StereoRig rig = StereoRig::Rectified(kW, kH, 200.0, kW / 2.0, kH / 2.0, 0.1);
+  const PinholeCamera& cam = rig.rectified;
+  TimeSurfaceOptions o;
+  o.lag_compensation = "offset_free_predict_age";
+  for (double v : {30.0, 100.0, 300.0}) {
+    EventStream s;
+    for (int c = 0; c < 340; ++c)
+      for (int y = 0; y < kH; ++y)
+        s.Append(static_cast<uint16_t>(c), static_cast<uint16_t>(y), std::llround(c / v * 1e9), 1);
+    Vector6d xi = Vector6d::Zero();
+    xi(0) = -v / cam.fx;  // d u / d lag = fx rho_x / z = -v: going back in time the edge is further left
+    TimeSurface ts(rig, CameraSide::kLeft, o);
+    size_t fed = 0;
+    for (int k = 0; k < 10; ++k) {
+      const double x_e = 330.0 + k / 10.0;
+      const int64_t t = std::llround(x_e / v * 1e9);
+      const size_t upto = s.UpperBound(t);
+      if (upto > fed) ts.AddEvents(s.SliceIndex(fed, upto));
+      fed = upto;
+      const auto img = ts.Build(t);
+      for (double d_px : {0.0, 0.4, 1.0, 2.5, -0.3}) {  // behind the edge by d_px: d = d_px / v
+        std::vector<Eigen::Vector3d> pts;
+        for (int y = 4; y < 20; ++y) pts.push_back(cam.BackProject(Eigen::Vector2d(x_e - d_px, y), 1.0));
+        const LagCompensationResult r = MeasureLag(ts, *img, cam, SE3(), xi, pts, t);
+        EXPECT_EQ(r.points_moved, 16) << v << " " << k << " " << d_px;
+        EXPECT_NEAR(r.lag_median_s * v, d_px, 1e-3) << v << " " << k << " " << d_px;
+      }
+    }
+    // No motion: no lag measured.
+    const int64_t t = std::llround(330.5 / v * 1e9);
+    EXPECT_EQ(MeasureLag(ts, *ts.Build(t), cam, SE3(), Vector6d::Zero(),
+                         {cam.BackProject(Eigen::Vector2d(330, 12), 1.0)}, t)
+                  .points_moved,
+              0);
+  }
 }
 
 }  // namespace
