@@ -12,7 +12,7 @@ representations:
     polarity: both
     median_filter: 0
     quantize_8bit: false  # true: the original's 8-bit images
-    lag_compensation: none  # none | predict | warp | warp_point | offset_free | offset_free_predict (docs/lag.md)
+    lag_compensation: none  # none | predict | warp | warp_point | offset_free | offset_free_predict | predict_age | offset_free_predict_age (docs/lag.md)
   em:
     num_events: 3000      # N latest left events
     blur_kernel: 5
@@ -22,7 +22,7 @@ representations:
     trigger: rate       # built at the tracking rate
     every_n_check: event  # with every_n: event (at the N-th new event) | tracking_rate (the original: at most 100/s)
     quantize_8bit: false  # true: the original's 8-bit blurred EM
-    lag_compensation: none  # none | predict | warp | warp_point (needs stamp: frame)
+    lag_compensation: none  # none | predict | warp | warp_point | predict_age (needs stamp: frame)
 tracker:
   solver: ceres               # ceres (the reference) | lean (the same LM on the 6x6 normal equations: fast)
                               # | esvo_batched (ESVO's scheme: one step per batch); solvers/lean_solver.h
