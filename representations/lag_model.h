@@ -100,6 +100,8 @@ double OffsetFreeLagS(double normal_speed_px_s, double decay_s);
 // offset_free: a pixel whose positive TS is below this holds no event (the
 // value ESVO2's 8-bit TS rounds to 0: older than ln(510) ~ 6.2 decays).
 constexpr float kOffsetFreeMinValue = 0.5f;
+// The age of that value in decays, ln(255 / kOffsetFreeMinValue) ~ 6.23.
+constexpr double kOffsetFreeMaxAgeDecays = 6.2344107257183712;
 
 // The root a of phi(a) / Phi(a) = r for r > 0 (phi, Phi: the standard normal
 // density and distribution). Monotone decreasing in r.

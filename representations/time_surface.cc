@@ -153,22 +153,26 @@ bool TimeSurface::NewestEventNear(double u, double v, int64_t t_ns, double* x_px
                                   double* age_s) const {
   if (!(u > -1 && v > -1 && u < rect_.width() && v < rect_.height())) return false;
   const int xc = static_cast<int>(std::floor(u)), yc = static_cast<int>(std::floor(v));
-  const double max_age_s = options_.decay_s * std::log(255.0 / kOffsetFreeMinValue);
-  bool found = false;
-  for (int dy = -1; dy <= 2; ++dy)
-    for (int dx = -1; dx <= 2; ++dx) {
-      const int x = xc + dx, y = yc + dy;
-      if (x < 0 || y < 0 || x >= rect_.width() || y >= rect_.height()) continue;
-      const int64_t tl = last_t_ns(x, y);
-      if (tl == kNever) continue;
-      const double age = 1e-9 * static_cast<double>(t_ns - tl);
-      if (age < 0 || age > max_age_s || (found && age >= *age_s)) continue;
-      *age_s = age;
-      *x_px = x;
-      *y_px = y;
-      found = true;
-    }
-  return found;
+  // The newest pixel is the largest tick (kNeverTick is the smallest); then
+  // whether it holds an event at t_ns.
+  int32_t best = kNeverTick;
+  int bx = -1, by = -1;
+  for (int y = std::max(0, yc - 1); y <= std::min(rect_.height() - 1, yc + 2); ++y) {
+    const int32_t* row = t_last_ticks_.data() + static_cast<size_t>(y) * rect_.width();
+    for (int x = std::max(0, xc - 1); x <= std::min(rect_.width() - 1, xc + 2); ++x)
+      if (row[x] > best) {
+        best = row[x];
+        bx = x;
+        by = y;
+      }
+  }
+  if (best == kNeverTick) return false;
+  const double age = 1e-9 * static_cast<double>(t_ns - (t_origin_ns_ + best * tick_ns_));
+  if (age < 0 || age > options_.decay_s * kOffsetFreeMaxAgeDecays) return false;
+  *age_s = age;
+  *x_px = bx;
+  *y_px = by;
+  return true;
 }
 
 int64_t TimeSurface::last_t_ns(int x, int y) const {

@@ -90,17 +90,22 @@ Status GtMapBuilder::Refresh(int64_t t_ns, const EventStream& recent_left, SemiD
     pose_memo_.resize(buckets);
     memo_ok.assign(buckets, 0);
   }
-  auto pose_at_event = [&](int64_t t, SE3* T) {
+  auto pose_at_event = [&](int64_t t) -> const Eigen::Matrix<double, 3, 4>* {
     const size_t b = static_cast<size_t>(std::max<int64_t>(0, t - t0) / kMemoNs);
     if (memo_ok[b] == 0) {
       SE3 T_world_raw_e;
       memo_ok[b] = gt_->Interpolate(t0 + static_cast<int64_t>(b) * kMemoNs, &T_world_raw_e) ? 1 : 2;
-      if (memo_ok[b] == 1) pose_memo_[b] = T_world_raw_e * T_rect_raw_inv;
+      if (memo_ok[b] == 1) {
+        const SE3 T = T_world_raw_e * T_rect_raw_inv;
+        pose_memo_[b] << T.rotation(), T.translation();
+      }
     }
-    if (memo_ok[b] != 1) return false;
-    *T = pose_memo_[b];
-    return true;
+    return memo_ok[b] == 1 ? &pose_memo_[b] : nullptr;
   };
+  // The depth in the map's reference frame: the third row of T_rect_world.
+  const Eigen::Matrix3d R_rect_world = T_rect_world.rotation();
+  const Eigen::Vector3d z_row = R_rect_world.row(2).transpose();
+  const double z_off = T_rect_world.translation().z();
   size_t hit_pixels = 0;  // an upper bound of the points: no regrowth
   for (const uint8_t h : hit_) hit_pixels += h >= options_.min_events_per_pixel ? 1 : 0;
   std::vector<MapPoint>& pts = spare_;
@@ -114,10 +119,11 @@ Status GtMapBuilder::Refresh(int64_t t_ns, const EventStream& recent_left, SemiD
       if (!(z >= options_.min_depth_m && z <= options_.max_depth_m)) continue;
       MapPoint mp;
       if (at_event) {
-        SE3 T_world_rect_e;
-        if (!pose_at_event(t_last_[k], &T_world_rect_e)) continue;
-        mp.p_world = T_world_rect_e * cam.BackProject(Eigen::Vector2d(x, y), z);
-        const double z_ref = (T_rect_world * mp.p_world).z();  // in the map's reference frame
+        const Eigen::Matrix<double, 3, 4>* T_world_rect_e = pose_at_event(t_last_[k]);
+        if (!T_world_rect_e) continue;
+        mp.p_world = T_world_rect_e->leftCols<3>() * cam.BackProject(Eigen::Vector2d(x, y), z) +
+                     T_world_rect_e->col(3);
+        const double z_ref = z_row.dot(mp.p_world) + z_off;  // in the map's reference frame
         if (!(z_ref > 0)) continue;
         mp.inv_depth = 1.0 / z_ref;
       } else {

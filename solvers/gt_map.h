@@ -87,7 +87,9 @@ class GtMapBuilder {
   std::vector<float> depth_buf_;
   std::vector<uint8_t> hit_;
   std::vector<int64_t> t_last_;  // pose_at: event: the latest event per pixel
-  std::vector<SE3> pose_memo_;   // pose_at: event: T_world_rect per 0.1 ms of the window
+  // pose_at: event: T_world_rect per 0.1 ms of the window, as [R | t] (a
+  // matrix product per point instead of a quaternion rotation).
+  std::vector<Eigen::Matrix<double, 3, 4>> pose_memo_;
   // The points of the map before the last replacement, whose memory the next
   // refresh refills (no allocation or page faults once warm).
   std::vector<MapPoint> spare_;

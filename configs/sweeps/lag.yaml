@@ -22,17 +22,30 @@ variants:
   - {name: TS-predict, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: predict}}
   - {name: TS-warp, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: warp}}
   - {name: TS-warp_point, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: warp_point}}
+  - {name: TS-predict_age, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: predict_age}}
   - {name: TS-offset_free, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: offset_free}}
   - {name: TS-offset_free_predict, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: offset_free_predict}}
+  - {name: TS-offset_free_predict_age, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: offset_free_predict_age}}
+  - {name: EM2000, config: ../trackers/em2000.yaml, overrides: {representations.em.lag_compensation: none}}
+  - {name: EM2000-predict_age, config: ../trackers/em2000.yaml, overrides: {representations.em.lag_compensation: predict_age}}
+  - {name: EM3000, config: ../trackers/em3000.yaml, overrides: {representations.em.lag_compensation: none}}
+  - {name: EM3000-predict_age, config: ../trackers/em3000.yaml, overrides: {representations.em.lag_compensation: predict_age}}
   - {name: EM4000, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: none}}
   - {name: EM4000-predict, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: predict}}
   - {name: EM4000-warp, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: warp}}
+  - {name: EM4000-predict_age, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: predict_age}}
+  - {name: EM4000-window_middle, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: none, representations.em.stamp: window_middle}}
+  - {name: EM5000, config: ../trackers/em5000.yaml, overrides: {representations.em.lag_compensation: none}}
+  - {name: EM5000-predict_age, config: ../trackers/em5000.yaml, overrides: {representations.em.lag_compensation: predict_age}}
   - {name: TSEM4000, config: ../trackers/tsem4000.yaml, overrides: {representations.ts.lag_compensation: none}}
   - {name: TSEM4000-offset_free, config: ../trackers/tsem4000.yaml, overrides: {representations.ts.lag_compensation: offset_free}}
   - {name: TSEM4000-offset_free_predict, config: ../trackers/tsem4000.yaml, overrides: {representations.ts.lag_compensation: offset_free_predict}}
-  # "-evmap": the ground-truth map placed at each pixel's event time (gt_map.pose_at: event)
-  - {name: TS-evmap, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: none, gt_map.pose_at: event}}
-  - {name: TS-offset_free_predict-evmap, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: offset_free_predict, gt_map.pose_at: event}}
-  - {name: EM4000-evmap, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: none, gt_map.pose_at: event}}
+  - {name: TSEM4000-offset_free_predict_age, config: ../trackers/tsem4000.yaml, overrides: {representations.ts.lag_compensation: offset_free_predict_age}}
+  - {name: TSEM4000-offset_free_predict_age-em_predict_age, config: ../trackers/tsem4000.yaml, overrides: {representations.ts.lag_compensation: offset_free_predict_age, representations.em.lag_compensation: predict_age}}
+  # "-dfmap": the ground-truth map placed with the depth frame's pose
+  # (gt_map.pose_at: depth_frame, the earlier default; event is the default).
+  - {name: TS-offset_free_predict-dfmap, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: offset_free_predict, gt_map.pose_at: depth_frame}}
+  - {name: TS-offset_free_predict_age-dfmap, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: offset_free_predict_age, gt_map.pose_at: depth_frame}}
+  - {name: EM4000-dfmap, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: none, gt_map.pose_at: depth_frame}}
 failed_lost_fraction: 0.1
 eval: {align: se3, assoc: unique, max_dt_s: 0.02, rpe_delta_s: 1.0, fit_time_offset: true}

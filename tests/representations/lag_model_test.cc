@@ -181,6 +181,7 @@ TEST(LagModel, NewestEventNearTheOffsetFreeMinimumIsTheEdgesNewestColumn) {
     }
   }
   // A pixel older than ln(510) decays holds no event (the 8-bit TS's 0).
+  EXPECT_NEAR(kOffsetFreeMaxAgeDecays, std::log(255.0 / kOffsetFreeMinValue), 1e-12);
   TimeSurface ts(rig, CameraSide::kLeft, o);
   ts.AddEvents(MovingEdge(100.0, 11).All());  // column 10 at 0.1 s
   double x, y, age;
