@@ -43,6 +43,9 @@ variants:
   - {name: lag-ts-warp_point, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: warp_point}}
   - {name: lag-ts-offset_free, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: offset_free}}
   - {name: lag-ts-offset_free_predict, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: offset_free_predict}}
+  - {name: lag-ts-predict_age, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: predict_age}}
+  - {name: lag-ts-offset_free_predict_age, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: offset_free_predict_age}}
+  - {name: lag-ts-gt-map-depth-frame, config: ../trackers/ts.yaml, overrides: {gt_map.pose_at: depth_frame}}
   # --- on the literal EM4000 tracker
   - {name: L-EM4000, config: ../trackers/esvo/em4000.yaml}
   - name: 6-em-at-rate
@@ -55,6 +58,7 @@ variants:
   # issue 17: lag compensation on evtrack's EM4000
   - {name: lag-em-predict, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: predict}}
   - {name: lag-em-warp, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: warp}}
+  - {name: lag-em-predict_age, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: predict_age}}
   # --- on the literal TSEM4000 tracker (lambda_th = 31)
   - {name: L-TSEM4000, config: ../trackers/esvo/tsem4000.yaml}
   - {name: 4-lambda-esvo, config: ../trackers/esvo/tsem4000.yaml, overrides: {policy.lambda_mode: esvo}}

@@ -48,19 +48,28 @@ double MinimumColumn(const TrackingImage& img, double x0, double x1) {
 struct TsMinimumOffset {
   double mean_px = 0, min_px = 1e30, max_px = -1e30;
 };
-TsMinimumOffset MeasuredTsMinimumOffset(double v_px_s, const TimeSurfaceOptions& o) {
-  const StereoRig rig = test::SmallRig(kW, kH);
-  TimeSurface ts(rig, CameraSide::kLeft, o);
+// Feeds *ts the edge moving at v_px_s up to each of 25 sub-pixel phases of
+// the edge around column 330 in turn and calls f(x_e, t) there.
+template <class F>
+void ForEachEdgePhase(TimeSurface* ts, double v_px_s, F f) {
   const EventStream s = MovingEdge(v_px_s, 340);
-  TsMinimumOffset out;
-  int n = 0;
   size_t fed = 0;
   for (int k = 0; k < 25; ++k) {
     const double x_e = 330.0 + k / 25.0;
     const int64_t t = static_cast<int64_t>(std::llround(x_e / v_px_s * 1e9));
     const size_t upto = s.UpperBound(t);
-    if (upto > fed) ts.AddEvents(s.SliceIndex(fed, upto));
+    if (upto > fed) ts->AddEvents(s.SliceIndex(fed, upto));
     fed = upto;
+    f(x_e, t);
+  }
+}
+
+TsMinimumOffset MeasuredTsMinimumOffset(double v_px_s, const TimeSurfaceOptions& o) {
+  const StereoRig rig = test::SmallRig(kW, kH);
+  TimeSurface ts(rig, CameraSide::kLeft, o);
+  TsMinimumOffset out;
+  int n = 0;
+  ForEachEdgePhase(&ts, v_px_s, [&](double x_e, int64_t t) {
     const auto img = ts.Build(t);
     const double L = v_px_s * o.decay_s;
     const double d = x_e - MinimumColumn(*img, std::max(2.0, x_e - 3 * L - 6), x_e + 4);
@@ -68,7 +77,7 @@ TsMinimumOffset MeasuredTsMinimumOffset(double v_px_s, const TimeSurfaceOptions&
     out.min_px = std::min(out.min_px, d);
     out.max_px = std::max(out.max_px, d);
     ++n;
-  }
+  });
   out.mean_px /= n;
   return out;
 }
@@ -163,22 +172,15 @@ TEST(LagModel, NewestEventNearTheOffsetFreeMinimumIsTheEdgesNewestColumn) {
   o.lag_compensation = "offset_free_predict_age";
   for (double v : {30.0, 100.0, 300.0, 1000.0}) {
     TimeSurface ts(rig, CameraSide::kLeft, o);
-    const EventStream s = MovingEdge(v, 340);
-    size_t fed = 0;
-    for (int k = 0; k < 25; ++k) {
-      const double x_e = 330.0 + k / 25.0;
-      const int64_t t = static_cast<int64_t>(std::llround(x_e / v * 1e9));
-      const size_t upto = s.UpperBound(t);
-      if (upto > fed) ts.AddEvents(s.SliceIndex(fed, upto));
-      fed = upto;
+    ForEachEdgePhase(&ts, v, [&](double x_e, int64_t t) {
       const double x_min = MinimumColumn(*ts.Build(t), x_e - 6, x_e + 4);
       double x = -1, y = -1, age = -1;
-      ASSERT_TRUE(ts.NewestEventNear(x_min, kH / 2, t, &x, &y, &age)) << v << " " << k;
-      EXPECT_EQ(x, 330.0) << v << " " << k;
-      EXPECT_NEAR(age, (x_e - 330.0) / v, 2e-9) << v << " " << k;
+      ASSERT_TRUE(ts.NewestEventNear(x_min, kH / 2, t, &x, &y, &age)) << v << " " << x_e;
+      EXPECT_EQ(x, 330.0) << v << " " << x_e;
+      EXPECT_NEAR(age, (x_e - 330.0) / v, 2e-9) << v << " " << x_e;
       // Far ahead of the edge (no event in the 4x4): none.
       EXPECT_FALSE(ts.NewestEventNear(x_e + 4, kH / 2, t, &x, &y, &age));
-    }
+    });
   }
   // A pixel older than ln(510) decays holds no event (the 8-bit TS's 0).
   EXPECT_NEAR(kOffsetFreeMaxAgeDecays, std::log(255.0 / kOffsetFreeMinValue), 1e-12);
