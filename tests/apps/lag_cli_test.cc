@@ -1,7 +1,7 @@
 // Lag compensation end to end (3 s: over 1 s the planar motion is nearly a
 // straight line, where a time shift is a translation the alignment absorbs):
 // `evtrack track` with
-// representations.ts.lag_compensation none / predict / offset_free_predict on a built-in sequence,
+// representations.ts.lag_compensation none / predict / offset_free_predict_age on a built-in sequence,
 // judged by `evtrack eval --fit-time-offset`; and the config errors.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -49,7 +49,7 @@ TEST(LagCli, PredictRemovesMostOfTheFittedLagOfTheTsTracker) {
   ShellOutput r = RunEvtrack("simulate --sequence simu_office_planar --duration 3 --out " + sim);
   ASSERT_EQ(r.code, 0) << r.out;
   double lag[3] = {0, 0, 0}, ate[3] = {0, 0, 0};
-  const char* modes[3] = {"none", "predict", "offset_free_predict"};
+  const char* modes[3] = {"none", "predict", "offset_free_predict_age"};
   for (int k = 0; k < 3; ++k) {
     const std::string out = dir + "/" + modes[k];
     r = RunEvtrack("track --config " + TsConfig(modes[k]) + " --sequence " + sim +
@@ -63,15 +63,17 @@ TEST(LagCli, PredictRemovesMostOfTheFittedLagOfTheTsTracker) {
     ate[k] = j["ate_rmse_m"].get<double>();
   }
   std::printf(
-      "fitted lag: none %.1f ms (ATE %.2f cm), predict %.1f ms (ATE %.2f cm), offset_free_predict %.1f ms "
+      "fitted lag: none %.1f ms (ATE %.2f cm), predict %.1f ms (ATE %.2f cm), offset_free_predict_age %.1f "
+      "ms "
       "(ATE %.2f cm)\n",
       1e3 * lag[0], 100 * ate[0], 1e3 * lag[1], 100 * ate[1], 1e3 * lag[2], 100 * ate[2]);
   EXPECT_GT(lag[0], 0.015);                   // the plain TS tracker lags by 15-30 ms
   EXPECT_LT(std::abs(lag[1]), 0.5 * lag[0]);  // predict removes at least half of it
   EXPECT_LT(ate[1], ate[0]);
-  // The offset-free TS + its predict (the default since issue 17): at least
-  // half of the lag gone and a third of the ATE (README "Lag": 0.93 -> 0.55 cm).
-  EXPECT_LT(std::abs(lag[2]), 0.5 * lag[0]);
+  // The offset-free TS + the lag read off its clock (the default since issue
+  // 17): the goal, |lag| <= 3 ms, and a third of the ATE gone (README "Lag",
+  // lag.yaml: 20.4 -> 0.4 ms, 0.75 -> 0.45 cm).
+  EXPECT_LE(std::abs(lag[2]), 0.003);
   EXPECT_LT(ate[2], 0.67 * ate[0]);
 }
 
@@ -81,7 +83,8 @@ TEST(LagCli, ConfigErrorsNameTheKey) {
   EXPECT_NE(r.code, 0);
   EXPECT_THAT(r.out, ::testing::HasSubstr("lag_compensation"));
   EXPECT_THAT(r.out,
-              ::testing::HasSubstr("none, predict, warp, warp_point, offset_free or offset_free_predict"));
+              ::testing::HasSubstr("none, predict, warp, warp_point, offset_free, offset_free_predict, "
+                                   "predict_age or offset_free_predict_age"));
   r = RunEvtrack("track --config " + TsConfig("predict", "none") +
                  " --sequence simu_office_planar --duration 0.3 --out " + LagDir() + "/bad2");
   EXPECT_NE(r.code, 0);
