@@ -2,7 +2,8 @@
 # representations/lag_model.h) against each other and against none, on the
 # built-in sequences with the ground-truth map. table_ate.md's "Lag [ms]" table
 # is the fitted time offset of each cell (eval.fit_time_offset).
-# Reduced: 3 s, 1 trial (`evtrack sweep --config configs/sweeps/lag.yaml --map gt`);
+# Reduced: 3 s, 1 trial (`evtrack sweep --config configs/sweeps/lag.yaml --out DIR`; the built-in
+# sequences have ground-truth depth, so the runs use --map gt);
 # the goal runs (10 s, 3 trials) are lag_goals.yaml.
 name: lag
 trials: 1
