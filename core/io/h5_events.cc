@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "core/io/h5_filters.h"
+#include "core/io/h5_probe.h"
 
 static_assert(std::is_same<hid_t, int64_t>::value, "HDF5 >= 1.10 (hid_t = int64_t) expected");
 static_assert(std::is_same<herr_t, int>::value, "herr_t = int expected");
@@ -31,6 +32,7 @@ Status OpenFileReadOnly(const std::string& path, Handle* file) {
   SilenceErrors();
   htri_t is = H5Fis_hdf5(path.c_str());
   if (is <= 0) return Status::Error(path + ": not an HDF5 file (missing, truncated or damaged)");
+  EVTRACK_RETURN_IF_ERROR(ProbeFile(path));  // libhdf5 crashing on it: an error
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) return Status::Error(path + ": cannot open HDF5 file (truncated or damaged?)");
   *file = Handle(f, H5Fclose);

@@ -102,6 +102,7 @@ class ReadPlan {
   uint8_t ChunkVerdict(Id ds, const uint64_t* coord);
   bool ok_ = false, chunked_ = false;
   size_t chunk_bytes_ = 0;
+  uint64_t file_bytes_ = 0;             // the file's size: no chunk is stored past it
   std::vector<uint64_t> chunk_, grid_;  // chunk dims; chunks along each dim
   std::vector<int> filters_;            // the pipeline, in write order
   std::vector<uint8_t> last_filter_;    // per chunk: kUnknown, kNoDecode, kBad, kFirstFilter + index

@@ -296,6 +296,12 @@ ReadPlan::ReadPlan(Id ds) {
   }
   if (bytes == 0 || bytes > kMaxReadChunkBytes) return;
   chunk_bytes_ = bytes;
+  {
+    Handle f(H5Iget_file_id(ds), H5Fclose);
+    hsize_t size = 0;
+    if (!f.valid() || H5Fget_filesize(f.get(), &size) < 0) return;
+    file_bytes_ = size;
+  }
   const int nf = H5Pget_nfilters(dcpl.get());
   for (int i = 0; i < nf; ++i) {
     unsigned fl = 0, config = 0;
@@ -320,7 +326,11 @@ uint8_t ReadPlan::ChunkVerdict(Id ds, const uint64_t* coord) {
   uint8_t v = kBad;
   if (H5Dget_chunk_info_by_coord(ds, offset, &mask, &addr, &size) >= 0) {
     v = kNoDecode;  // not stored (reads as the fill value), or stored unfiltered at its full size
-    if (addr != HADDR_UNDEF) {
+    if (addr != HADDR_UNDEF && (addr > file_bytes_ || size > file_bytes_ - addr)) {
+      // Stored past the end of the file: a damaged index, whose size libhdf5
+      // would allocate before failing to read it (4 GB: fuzz_h5_depth).
+      v = kBad;
+    } else if (addr != HADDR_UNDEF) {
       size_t first = 0;  // bit i of the mask: filter i skipped when the chunk was written
       while (first < filters_.size() && first < 32 && (mask >> first & 1u)) ++first;
       if (first < filters_.size())

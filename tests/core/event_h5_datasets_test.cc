@@ -33,7 +33,9 @@ void Write1D(hid_t file, const std::string& name, hid_t type, const void* data, 
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   const hsize_t chunk = std::max<hsize_t>(1, std::min<hsize_t>(n, 4096));
   H5Pset_chunk(dcpl, 1, &chunk);
-  if (filter) ASSERT_GE(H5Pset_filter(dcpl, filter, H5Z_FLAG_OPTIONAL, cd.size(), cd.data()), 0);
+  if (filter) {
+    ASSERT_GE(H5Pset_filter(dcpl, filter, H5Z_FLAG_OPTIONAL, cd.size(), cd.data()), 0);
+  }
   const hsize_t dims = n;
   hid_t space = H5Screate_simple(1, &dims, nullptr);
   hid_t ds = H5Dcreate2(file, name.c_str(), type, space, lcpl, dcpl, H5P_DEFAULT);

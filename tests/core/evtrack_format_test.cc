@@ -675,7 +675,8 @@ TEST(SequenceFolder, WriteSequenceFolderCopiesASliceExactly) {
   EXPECT_EQ(out->t_begin_ns(), t0);
   EXPECT_EQ(out->t_end_ns(), t1);
   std::unique_ptr<EventSource> src;
-  ASSERT_TRUE(out->OpenEvents(CameraSide::kLeft, &src).ok());
+  const Status so = out->OpenEvents(CameraSide::kLeft, &src);
+  ASSERT_TRUE(so.ok()) << so.message();
   EventStream back;
   ASSERT_TRUE(src->ReadUntil(INT64_MAX, &back).ok());
   EventStream expect;

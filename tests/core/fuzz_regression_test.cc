@@ -28,6 +28,7 @@
 #include "core/io/h5_depth.h"
 #include "core/io/h5_events.h"
 #include "core/io/h5_filters.h"
+#include "core/io/h5_probe.h"
 #include "core/trajectory.h"
 
 namespace evtrack {
@@ -172,6 +173,53 @@ TEST(FuzzRegression, UnfilteredChunkWhoseIndexClaimsHugeSizeIsRefusedWithoutAllo
   h5::ReadPlan x_plan(ds.get());
   EXPECT_EQ(x_plan.Expect(ds.get(), H5S_ALL, &head), 0);
   EXPECT_EQ(head, -1);
+}
+
+TEST(FuzzRegression, LayoutThatCrashesLibhdf5OnOpenIsAnErrorNotACrash) {
+  // events/t's layout message damaged to a chunk dimension of 0: libhdf5
+  // 1.10 divides by it inside H5Dopen2 (SIGFPE, fuzz_h5_events). The open is
+  // tried in a child process first; without that this test dies.
+  LeakCheckOff off;
+  const std::string p = Regression("h5_events/crash-hdf5-zero-chunk-dim-divides-by-zero");
+  std::unique_ptr<H5EventReader> r;
+  const Status s = H5EventReader::Open(p, &r);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr(p + ": damaged HDF5 file: libhdf5 crashed (Floating point exception) "
+                                         "opening 'events/t'"));
+  // Only the prober's worker died: the files after it are read, through the
+  // same prober.
+  const uint64_t probers = h5::ProbersStarted();
+  EXPECT_GE(probers, 1u);
+  for (int k = 0; k < 3; ++k) {
+    const std::string good = ::testing::TempDir() + "/evtrack_probe_" + std::to_string(k) + ".h5";
+    EventStream ev;
+    for (int i = 0; i < 10; ++i) ev.Append(1, 2, int64_t{1000} * (i + 1), 1);
+    ASSERT_TRUE(WriteH5Events(good, ev).ok());
+    std::unique_ptr<H5EventReader> g;
+    ASSERT_TRUE(H5EventReader::Open(good, &g).ok()) << good;
+    EXPECT_EQ(g->size(), 10u);
+  }
+  EXPECT_EQ(h5::ProbersStarted(), probers);
+}
+
+TEST(FuzzRegression, ChunkStoredPastTheEndOfTheFileIsRefusedBeforeLibhdf5AllocatesIt) {
+  // A 4870-byte depth file whose chunk index places a 4-GB chunk in it:
+  // libhdf5 allocated the 4 GB inside H5Dread (fuzz_h5_depth).
+  LeakCheckOff off;
+  const std::string p = Regression("h5_depth/oom-hdf5-chunk-stored-past-end-of-file");
+  std::unique_ptr<H5DepthReader> r;
+  Status s = H5DepthReader::Open(p, &r);
+  std::vector<float> frame;
+  for (size_t i = 0; s.ok() && i < r->size(); ++i) s = r->Read(i, &frame);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr(p + ": "));
+  h5::Handle file, ds;
+  ASSERT_TRUE(h5::OpenFileReadOnly(p, &file).ok());
+  ASSERT_TRUE(h5::OpenDataset(file.get(), p, "depth", &ds).ok());
+  h5::ReadPlan plan(ds.get());
+  ASSERT_TRUE(plan.ok());
+  int head = 0;
+  EXPECT_LT(plan.Expect(ds.get(), H5S_ALL, &head), 0);
 }
 
 TEST(FuzzRegression, M3edNonFiniteExtrinsicsAreAnErrorNotAnAbort) {
