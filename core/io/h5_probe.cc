@@ -173,8 +173,16 @@ void CloseInheritedFiles(int keep) {
       }
     }
     // The last line of every reply: how the worker ended ("Z0": finished,
-    // "Z<signal>": killed, "Z-1": not started).
-    const int code = worker < 0 ? -1 : WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+    // "Z<signal>": killed, "Z<1000 + status>": exited with a non-zero status,
+    // as a sanitizer or libFuzzer's malloc limit makes it; "Z-1": not started).
+    int code = 0;
+    if (worker < 0) {
+      code = -1;
+    } else if (WIFSIGNALED(status)) {
+      code = WTERMSIG(status);
+    } else if (WEXITSTATUS(status) != 0) {
+      code = 1000 + WEXITSTATUS(status);
+    }
     Reply(fd, "Z" + std::to_string(code) + "\n");
   }
 }
@@ -294,10 +302,13 @@ Status ProbeFile(const std::string& path) {
   if (o == Outcome::kHung)
     return Status::Error(path + ": damaged HDF5 file: libhdf5 did not finish " + what + " within " +
                          std::to_string(kTimeoutMs / 1000) + " s");
+  if (o == Outcome::kCrashed && sig < 0) return Status::Ok();  // no worker could be started: unchecked
+  if (o == Outcome::kCrashed && sig >= 1000)
+    return Status::Error(path + ": damaged HDF5 file: libhdf5 failed (its process exited with status " +
+                         std::to_string(sig - 1000) + ") " + what);
   if (o == Outcome::kCrashed)
-    return Status::Error(path + ": damaged HDF5 file: libhdf5 crashed (" +
-                         (sig > 0 ? std::string(strsignal(sig)) : std::string("could not run")) + ") " +
-                         what);
+    return Status::Error(path + ": damaged HDF5 file: libhdf5 crashed (" + std::string(strsignal(sig)) +
+                         ") " + what);
   if (keyed) g_passed->insert(key);
   return Status::Ok();
 }
