@@ -16,3 +16,7 @@ set_tests_properties(Install.FindPackageConsumer PROPERTIES TIMEOUT 300)
 add_test(NAME Layering.IncludesLinksTypeNames
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.py
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+# scripts/window_error_decomposition.py (README, "Sliding-window estimation") on a run with a known answer.
+add_test(NAME Scripts.WindowErrorDecomposition
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/window_error_decomposition_test.py
+                 ${PROJECT_SOURCE_DIR}/scripts)
