@@ -12,6 +12,12 @@
 # the same with estimator.prediction: odometry (the new frame starts at the
 # odometry's prediction, the behaviour before the weak-direction fix);
 # TS_window_sigma1: the same with the earlier hand-chosen 1.0 / 1.0.
+# Two checks of what limits the jitter cut (README): TS_window_k10, a window
+# of 10 frames; TS_window_old_balance, the prior-to-data balance of the
+# blurred image restored on the offset-free one (image_noise 50 x sqrt(10):
+# the median lambda_min of TS's frames is 10.1x larger on the offset-free
+# image, simu_office_6dof 3 s). Neither is shipped. The split of each run's
+# error: scripts/window_error_decomposition.py --gt GT --frames RUN/frames.csv.
 name: window
 trials: 2
 seed: 1
@@ -31,6 +37,12 @@ variants:
   - name: TS_window_sigma1
     config: ../trackers/ts_window.yaml
     overrides: {tracker.solver: lean, estimator.sigma_acc_trans: 1.0, estimator.sigma_acc_rot: 1.0}
+  - name: TS_window_k10
+    config: ../trackers/ts_window.yaml
+    overrides: {tracker.solver: lean, estimator.window: 10}
+  - name: TS_window_old_balance
+    config: ../trackers/ts_window.yaml
+    overrides: {tracker.solver: lean, estimator.image_noise: 158.0}
   - {name: TSEM4000, config: ../trackers/tsem4000.yaml, overrides: {tracker.solver: lean}}
   - {name: TSEM4000_window, config: ../trackers/tsem4000_window.yaml, overrides: {tracker.solver: lean}}
 failed_lost_fraction: 0.1
