@@ -83,6 +83,8 @@ def decompose(t_gt, p_gt, rows, delta_s, span, time_offset_s):
     if len(stamps) < 2:
         raise SystemExit('error: fewer than 2 frames')
     dt = (stamps[-1] - stamps[0]) / (len(stamps) - 1)
+    if any(abs((b - a) - dt) > 0.01 * dt for a, b in zip(stamps, stamps[1:])):
+        raise SystemExit('error: the frames are not on a uniform grid (frames.csv of one evtrack track run?)')
     step = max(1, int(round(delta_s / dt)))
     groups = {}
     for e, k in zip(err, seg):

@@ -82,6 +82,12 @@ class WindowErrorDecomposition(unittest.TestCase):
         self.assertAlmostEqual(r0['per_map_cm'], 100 * 2 * A, places=9)
         self.assertAlmostEqual(r0['within_map_cm'], 0.0, places=9)
 
+    def test_refuses_frames_off_the_grid(self):
+        t_gt, p_gt, rows = scene()
+        del rows[100]
+        with self.assertRaises(SystemExit):
+            wed.decompose(t_gt, p_gt, rows, 0.1, 5, 0.0)
+
 
 if __name__ == '__main__':
     unittest.main()
