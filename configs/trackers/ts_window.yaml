@@ -61,7 +61,7 @@ estimator:
   sigma_acc_rot: 0.085    # rad/s^2/sqrt(Hz) (scripts/fit_white_noise_acceleration.py: 0.147, 0.084)
   pose_prior_sigma_m: 0.0   # prior on each frame at its prediction (0 = off)
   pose_prior_sigma_deg: 0.0
-  image_noise: 50.0       # alignment residual sigma (intensity units): priors' information x image_noise^2
+  image_noise: 50.0       # alignment residual sigma (intensity units) = the Huber scale: priors' information x image_noise^2 (README: measured 48-86)
   prediction: window      # the new frame starts at the window's constant-velocity extrapolation | odometry (the motion model on the reported poses)
 pipeline:
   tracking_rate_hz: 100
