@@ -140,6 +140,18 @@ TEST(FuzzRegression, Aedat4ZstdFrameClaimingHugeContentDoesNotAllocateIt) {
   EXPECT_LT(PeakRssKiB() - before, 64 * 1024) << "peak RSS grew by more than 64 MiB";
 }
 
+// h5::ReadPlan's verdict on reading all of `dataset` (Expect: 0 = read, -1 =
+// refused); -2 if the file or the dataset does not open or the plan refuses
+// the chunk shape.
+int PlanVerdict(const std::string& path, const std::string& dataset, int* head) {
+  h5::Handle file, ds;
+  if (!h5::OpenFileReadOnly(path, &file).ok() || !h5::OpenDataset(file.get(), path, dataset, &ds).ok())
+    return -2;
+  h5::ReadPlan plan(ds.get());
+  if (!plan.ok()) return -2;
+  return plan.Expect(ds.get(), H5S_ALL, head) < 0 ? -1 : 0;
+}
+
 TEST(FuzzRegression, UnfilteredChunkWhoseIndexClaimsHugeSizeIsRefusedWithoutAllocatingIt) {
   // A TUM-VIE events file (no filters) whose chunk index gives events/y's one
   // 80-byte chunk a stored size of 1601531241 bytes: libhdf5 trusted it and
@@ -162,16 +174,9 @@ TEST(FuzzRegression, UnfilteredChunkWhoseIndexClaimsHugeSizeIsRefusedWithoutAllo
   // The read above fails either way (libhdf5 then finds the chunk short); what
   // keeps it from allocating 1.6 GB (untouched, so not in the RSS) is the
   // plan refusing the chunk before H5Dread.
-  h5::Handle file, ds;
-  ASSERT_TRUE(h5::OpenFileReadOnly(p, &file).ok());
-  ASSERT_TRUE(h5::OpenDataset(file.get(), p, "events/y", &ds).ok());
-  h5::ReadPlan plan(ds.get());
-  ASSERT_TRUE(plan.ok());
   int head = 0;
-  EXPECT_LT(plan.Expect(ds.get(), H5S_ALL, &head), 0);
-  ASSERT_TRUE(h5::OpenDataset(file.get(), p, "events/x", &ds).ok());  // its chunk is intact
-  h5::ReadPlan x_plan(ds.get());
-  EXPECT_EQ(x_plan.Expect(ds.get(), H5S_ALL, &head), 0);
+  EXPECT_EQ(PlanVerdict(p, "events/y", &head), -1);
+  EXPECT_EQ(PlanVerdict(p, "events/x", &head), 0);  // its chunk is intact
   EXPECT_EQ(head, -1);
 }
 
@@ -213,13 +218,8 @@ TEST(FuzzRegression, ChunkStoredPastTheEndOfTheFileIsRefusedBeforeLibhdf5Allocat
   for (size_t i = 0; s.ok() && i < r->size(); ++i) s = r->Read(i, &frame);
   ASSERT_FALSE(s.ok());
   EXPECT_THAT(s.message(), HasSubstr(p + ": "));
-  h5::Handle file, ds;
-  ASSERT_TRUE(h5::OpenFileReadOnly(p, &file).ok());
-  ASSERT_TRUE(h5::OpenDataset(file.get(), p, "depth", &ds).ok());
-  h5::ReadPlan plan(ds.get());
-  ASSERT_TRUE(plan.ok());
   int head = 0;
-  EXPECT_LT(plan.Expect(ds.get(), H5S_ALL, &head), 0);
+  EXPECT_EQ(PlanVerdict(p, "depth", &head), -1);
 }
 
 TEST(FuzzRegression, M3edNonFiniteExtrinsicsAreAnErrorNotAnAbort) {
