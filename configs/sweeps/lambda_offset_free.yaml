@@ -1,6 +1,8 @@
 # TSEM4000 with evtrack's default TS image since issue 17
-# (representations.ts.lag_compensation: offset_free_predict, whose sharper
-# ridges give a lambda about ten times the plain image's during the hover),
+# (representations.ts.lag_compensation: offset_free_predict_age since issue
+# 17's second round, offset_free_predict before it; the offset-free image's
+# sharper ridges give a lambda about ten times the plain image's during the
+# hover),
 # at the paper's lambda_th = 31 and at larger thresholds; 3 s, 2 trials.
 # README "Results on the built-in sequences".
 #   evtrack sweep --config configs/sweeps/lambda_offset_free.yaml --out results/lambda_offset_free --jobs 2
