@@ -25,15 +25,18 @@ void Validate(const EventMapOptions& o, std::string* key, std::string* why) {
   } else if (o.trigger != "rate" && o.trigger != "every_n") {
     *key = "trigger";
     *why = "must be rate or every_n, got '" + o.trigger + "'";
+  } else if (o.profile != "flat" && o.profile != "age_ramp" && o.profile != "rank_ramp") {
+    *key = "profile";
+    *why = "must be flat, age_ramp or rank_ramp, got '" + o.profile + "'";
   } else if (LagCompensation l; !ParseLagCompensation(o.lag_compensation, &l)) {
     *key = "lag_compensation";
-    *why = "must be none, predict, warp, warp_point or predict_age; got '" + o.lag_compensation + "'";
-  } else if (LagCompensationOffsetFree(l)) {
+    *why = "must be one of " + LagCompensationNames() + "; got '" + o.lag_compensation + "'";
+  } else if (LagCompensationOffsetFree(l) && o.profile == "flat") {
     *key = "lag_compensation";
     *why = "'" + o.lag_compensation +
-           "' is a time surface (ts) option; the event map's pixels are all 255, so it has no trail to "
-           "keep unblurred";
-  } else if (l != LagCompensation::kNone && o.stamp != "frame") {
+           "' needs profile: age_ramp or rank_ramp; with profile: flat every pixel with an event is 255, "
+           "so there is no trail to keep unblurred (no minimum at all)";
+  } else if (l != LagCompensation::kNone && l != LagCompensation::kOffsetFree && o.stamp != "frame") {
     *key = "lag_compensation";
     *why = "'" + o.lag_compensation +
            "' keeps the pose at the frame time and needs stamp: frame (stamp: window_middle re-stamps it)";
@@ -68,6 +71,10 @@ EventMap::EventMap(const StereoRig& rig, CameraSide side, const EventMapOptions&
   CHECK(options_.Check(&why)) << why;
   CHECK(ParsePolarityMode(options_.polarity, &polarity_));
   stamp_middle_ = options_.stamp == "window_middle";
+  profile_ = options_.profile == "age_ramp"    ? Profile::kAgeRamp
+             : options_.profile == "rank_ramp" ? Profile::kRankRamp
+                                               : Profile::kFlat;
+  blur_sigma_px_ = BlurKernelSigmaPx(options_.blur_kernel, options_.blur_sigma);
   CHECK(ParseLagCompensation(options_.lag_compensation, &lag_compensation_));
   ring_idx_.resize(options_.num_events);
   ring_t_.resize(options_.num_events);
@@ -100,23 +107,50 @@ void EventMap::AddEvents(const EventView& events) {
   }
 }
 
-int64_t EventMap::Positive(int64_t t_ns, float* out, int64_t* t_middle_ns) const {
+int64_t EventMap::Positive(int64_t t_ns, float* out, Window* window) const {
   std::fill(out, out + positive_.size(), 0.f);
   const size_t cap = ring_idx_.size();
-  // Walk from the newest entry back; skip entries after t_ns (fed early).
-  int64_t t_newest = 0, t_oldest = 0;
-  bool any = false;
+  // The window: the entries with t <= t_ns (skip those fed early), newest
+  // first from head_ - 1 back.
+  Window w;
+  size_t first = 0;  // k of the newest entry in the window
   for (size_t k = 0; k < count_; ++k) {
+    const int64_t t = ring_t_[(head_ + cap - 1 - k) % cap];
+    if (t > t_ns) continue;
+    if (w.n == 0) {
+      w.t_newest = t;
+      first = k;
+    }
+    w.t_oldest = t;
+    ++w.n;
+  }
+  if (window != nullptr) *window = w;
+  const int64_t middle = w.n > 0 ? w.t_oldest + (w.t_newest - w.t_oldest) / 2 : t_ns;
+  // The ramps: 255 at the newest event down to 255 / n one step after the
+  // ramp's zero (t_0 or rank n). A pixel keeps its newest event's value:
+  // the walk is newest first, so the first value it gets.
+  const double span_s = w.n > 1 ? 1e-9 * static_cast<double>(w.t_newest - w.t_oldest) : 0.0;
+  const double t0_s = -span_s * static_cast<double>(w.n) / static_cast<double>(std::max<size_t>(1, w.n - 1));
+  size_t rank = 0;
+  for (size_t k = first; k < count_ && rank < w.n; ++k) {
     const size_t j = (head_ + cap - 1 - k) % cap;
     const int64_t t = ring_t_[j];
     if (t > t_ns) continue;
-    if (!any) t_newest = t;
-    t_oldest = t;
-    any = true;
-    out[ring_idx_[j]] = 255.f;
+    float& px = out[ring_idx_[j]];
+    if (px == 0.f) {
+      if (profile_ == Profile::kFlat) {
+        px = 255.f;
+      } else if (profile_ == Profile::kRankRamp) {
+        px = static_cast<float>(255.0 * static_cast<double>(w.n - rank) / static_cast<double>(w.n));
+      } else if (span_s > 0) {
+        // (t - t_0) / (t_newest - t_0), times relative to t_newest.
+        px = static_cast<float>(255.0 * (1.0 - 1e-9 * static_cast<double>(t - w.t_newest) / t0_s));
+      } else {
+        px = 255.f;  // one event, or all at one stamp: no ramp
+      }
+    }
+    ++rank;
   }
-  const int64_t middle = any ? t_oldest + (t_newest - t_oldest) / 2 : t_ns;
-  if (t_middle_ns != nullptr) *t_middle_ns = middle;
   return stamp_middle_ ? middle : t_ns;
 }
 
@@ -133,16 +167,38 @@ std::shared_ptr<const TrackingImage> EventMap::BuildPositiveImage(int64_t t_ns) 
                                                rect_.valid_mask(), stamp, ImageKind::kPositive);
 }
 
-double EventMap::ExpectedLagS(double) const { return last_lag_s_; }
+double EventMap::ExpectedLagS(double normal_speed_px_s) const {
+  const Window& w = last_window_;
+  if (w.n == 0) return 0.0;
+  const double since_newest_s = 1e-9 * static_cast<double>(last_build_ns_ - w.t_newest);
+  const double span_s = 1e-9 * static_cast<double>(w.t_newest - w.t_oldest);
+  if (profile_ == Profile::kFlat) return since_newest_s + 0.5 * span_s;
+  // The ramp's length: from its zero (one mean event interval before the
+  // oldest) to the newest event.
+  const double ramp_s = w.n > 1 ? span_s * static_cast<double>(w.n) / static_cast<double>(w.n - 1) : 0.0;
+  if (LagCompensationOffsetFree(lag_compensation_))
+    return since_newest_s + OffsetFreeLagS(normal_speed_px_s, ramp_s);
+  // The ramp on the pixel grid: a column covers [c - 0.5, c + 0.5], so the
+  // continuous ramp is a pixel longer and steps down half a pixel ahead of
+  // the newest column (LagModel.AgeRampedEventMapHasItsMinimumAtTheNewestEdge).
+  const double v = std::abs(normal_speed_px_s);
+  if (v == 0) return since_newest_s + EventMapRampLagS(0.0, ramp_s, blur_sigma_px_);
+  return since_newest_s + std::max(0.0, EventMapRampLagS(v, ramp_s + 1 / v, blur_sigma_px_) - 0.5 / v);
+}
 
 std::shared_ptr<const TrackingImage> EventMap::Build(int64_t t_ns) {
-  int64_t middle = t_ns;
-  const int64_t stamp = Positive(t_ns, positive_.data(), &middle);
-  last_lag_s_ = 1e-9 * static_cast<double>(t_ns - middle);
+  const int64_t stamp = Positive(t_ns, positive_.data(), &last_window_);
+  last_build_ns_ = t_ns;
   since_build_ = 0;
   std::vector<float> values(positive_.size());
   blur_.BlurNegative(positive_.data(), values.data());
   if (options_.quantize_8bit) RoundNegativeTo8Bit(values.data(), values.size());
+  if (LagCompensationOffsetFree(lag_compensation_) && last_window_.n > 0) {
+    // A pixel with an event in the window holds >= 255 / n (the ramp's
+    // oldest); half of that tells it from an empty one.
+    OffsetFreeNegative(positive_.data(), values.size(), 0.5f * 255.f / static_cast<float>(last_window_.n),
+                       values.data());
+  }
   return std::make_shared<const TrackingImage>(rect_.width(), rect_.height(), std::move(values),
                                                rect_.valid_mask(), stamp);
 }

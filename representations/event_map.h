@@ -1,7 +1,31 @@
 #pragma once
 // EventMap ("em"): the latest N events with t <= t (rectified, each on its
-// nearest pixel) set to 255 on a zero image; then the tracking image
+// nearest pixel) drawn on a zero image I; then the tracking image
 // Ibar = 255 - G * I (Gaussian, 5x5 by default), like the TS.
+//
+// What a pixel holds (option `profile`; intensities 0..255; a pixel takes
+// the value of its NEWEST event in the window, 0 where none):
+//   flat      (the paper's EM) 255 for every pixel that fired, whatever the
+//             event's age. A moving edge leaves a band v W px wide (W = the
+//             window's span of event time, v the normal speed) whose inside
+//             is flat: the minimum is undetermined over the band.
+//   age_ramp  255 (t_e - t_0) / (t_newest - t_0): a time surface whose
+//             decay is linear and whose length is the EM's own window,
+//             t_0 = t_oldest - (t_newest - t_oldest) / (n - 1) (one mean
+//             event interval before the oldest of the n events used, so the
+//             oldest holds ~255 / n, not 0); the newest event 255. Along a
+//             moving edge the band slopes up to the newest edge, where the
+//             negative has its minimum (docs/lag.md "The event map").
+//   rank_ramp 255 (n - k) / n for the k-th newest event (k = 0 .. n - 1): the
+//             same ramp by event index instead of time; equal to age_ramp at
+//             a steady event rate, insensitive to bursts in it.
+// The window is the same in all three (the latest N events: it does not
+// fade when the camera slows, which a time surface does). With a ramp the
+// band has a trail to keep unblurred: lag_compensation offset_free (and
+// offset_free_predict, offset_free_predict_age) keep 255 - I at every pixel
+// with an event in the window (I > 0) and the blurred negative elsewhere
+// (OffsetFreeNegative, as the time surface's ESVO2 image); with flat they
+// are refused (every pixel with an event would be 0: no minimum at all).
 //
 // Memory: a ring of the latest N USED events (those inside the rectified
 // image and accepted by polarity), 12 bytes each; it never grows with the
@@ -41,9 +65,14 @@ struct EventMapOptions {
   double blur_sigma = 0.0;        // <= 0: from the size (OpenCV rule)
   std::string polarity = "both";  // both | on | off
   std::string stamp = "frame";    // frame | window_middle
+  std::string profile = "flat";   // flat | age_ramp | rank_ramp (see above)
   std::string trigger = "rate";   // rate | every_n (see above)
-  // none | predict | warp | warp_point (representations/lag_model.h), the
-  // lag being t - the window's middle; needs stamp: frame.
+  // none | predict | warp | warp_point | predict_age (representations/
+  // lag_model.h), the modelled lag being t - the window's middle (with a
+  // ramp profile: the blurred ramp's, EventMapRampLagS); with a ramp profile
+  // also offset_free, offset_free_predict (lag: half a pixel of motion) and
+  // offset_free_predict_age (see above); the tracker's modes need
+  // stamp: frame.
   std::string lag_compensation = "none";
   // With trigger every_n: event | tracking_rate (see above).
   std::string every_n_check = "event";
@@ -57,6 +86,7 @@ struct EventMapOptions {
     v("blur_sigma", s.blur_sigma);
     v("polarity", s.polarity);
     v("stamp", s.stamp);
+    v("profile", s.profile);
     v("trigger", s.trigger);
     v("lag_compensation", s.lag_compensation);
     v("every_n_check", s.every_n_check);
@@ -82,7 +112,11 @@ class EventMap : public Representation {
   uint64_t trigger_every_n_events() const override {
     return options_.trigger == "every_n" ? static_cast<uint64_t>(options_.num_events) : 0;
   }
-  // Build time - window middle of the last Build (the same for any speed).
+  // The lag of the last Build's minimum behind an edge of normal speed v:
+  // flat: build time - window middle (the same for any speed); age_ramp /
+  // rank_ramp: build time - newest event + EventMapRampLagS(v, window,
+  // blur); offset-free: build time - newest event + OffsetFreeLagS(v,
+  // window).
   double ExpectedLagS(double normal_speed_px_s) const override;
   LagCompensation lag_compensation() const override { return lag_compensation_; }
   bool every_n_on_rate_grid() const override { return options_.every_n_check == "tracking_rate"; }
@@ -99,15 +133,23 @@ class EventMap : public Representation {
   void Reset();
 
  private:
-  // Fills out (zeroed first) with the window at t_ns; returns the stamp;
-  // *t_middle_ns (may be null): the window's middle (t_ns if empty).
-  int64_t Positive(int64_t t_ns, float* out, int64_t* t_middle_ns = nullptr) const;
+  // The window of the latest used events with t <= t_ns.
+  struct Window {
+    size_t n = 0;                       // events in it
+    int64_t t_newest = 0, t_oldest = 0;  // their stamps (n > 0)
+  };
+  // Fills out (zeroed first) with the window at t_ns (values per profile);
+  // returns the stamp; *window (may be null): the window used.
+  int64_t Positive(int64_t t_ns, float* out, Window* window = nullptr) const;
 
   EventMapOptions options_;
   PolarityMode polarity_ = PolarityMode::kBoth;
   bool stamp_middle_ = false;
+  enum class Profile { kFlat, kAgeRamp, kRankRamp } profile_ = Profile::kFlat;
+  double blur_sigma_px_ = 1.0;
   LagCompensation lag_compensation_ = LagCompensation::kNone;
-  double last_lag_s_ = 0;  // of the last Build
+  Window last_window_;          // of the last Build
+  int64_t last_build_ns_ = 0;   // its time
   EventRectifier rect_;
   GaussianBlurNegative blur_;
   std::vector<int32_t> ring_idx_;

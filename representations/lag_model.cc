@@ -98,6 +98,29 @@ double TimeSurfaceLagS(double normal_speed_px_s, double decay_s, double blur_sig
   return blur_sigma_px / v * a_plus_r;
 }
 
+double EventMapRampLagS(double normal_speed_px_s, double ramp_s, double blur_sigma_px) {
+  CHECK_GE(ramp_s, 0.0);
+  CHECK_GE(blur_sigma_px, 0.0);
+  const double v = std::abs(normal_speed_px_s);
+  if (ramp_s == 0) return 0.0;
+  if (v == 0) return ramp_s / 3;  // the limit: the ramp's weighted mean
+  if (blur_sigma_px == 0) return 0.0;
+  // I(u) = (1 + u / L) on [-L, 0], 0 elsewhere (u: px from the newest edge,
+  // L = v ramp_s); (G * I)'(u) = [Phi((u + L) / s) - Phi(u / s)] / L -
+  // phi(u / s) / s, positive at u = -L, negative at u = 0: bisect its root.
+  const double L = v * ramp_s, s = blur_sigma_px;
+  const auto Phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+  const auto g = [&](double u) {
+    return Phi((u + L) / s) - Phi(u / s) - L / s * std::exp(-0.5 * u * u / (s * s)) / std::sqrt(2.0 * M_PI);
+  };
+  double lo = -L, hi = 0.0;
+  for (int i = 0; i < 100 && hi - lo > 1e-9 * L; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (g(mid) > 0 ? lo : hi) = mid;
+  }
+  return -0.5 * (lo + hi) / v;
+}
+
 TimeSurfaceLagTable::TimeSurfaceLagTable(double decay_s, double blur_sigma_px)
     : decay_s_(decay_s), sigma_px_(blur_sigma_px), lag_s_(kSize) {
   const double l0 = std::log(kMinSpeed), dl = (std::log(kMaxSpeed) - l0) / (kSize - 1);

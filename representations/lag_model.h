@@ -18,9 +18,18 @@
 // for fast ones. Pixel sampling and the bicubic read add less than a pixel
 // (the test bounds it).
 //
-// The event map of the latest N events spans a window W of event time; its
-// pixels are set to 255 whatever their age, so the blurred band is symmetric
-// and its centre lags the newest edge by W / 2 (EventMap's window middle).
+// The event map of the latest N events spans a window W of event time. With
+// profile flat its pixels are set to 255 whatever their age, so the blurred
+// band is symmetric and its centre lags the newest edge by W / 2 (EventMap's
+// window middle); a band wider than the blur is flat inside (no unique
+// minimum). With profile age_ramp a pixel holds (t_e - t_0) / (t_newest -
+// t_0): along the edge's normal the ramp I(u) = 1 + u / L on [-L, 0]
+// (L = v R, R = t_newest - t_0 the ramp's length), whose blurred maximum
+// solves Phi((u + L) / sigma) - Phi(u / sigma) = (L / sigma) phi(u / sigma):
+// R / 3 behind the newest edge for narrow bands (L << sigma: the ramp's
+// weighted mean), about sigma sqrt(2 ln(L / (sigma sqrt(2 pi)))) px for wide
+// ones (1.7 px at L = 10 sigma, 2.4 px at 40 sigma): one minimum, near the
+// edge (EventMapRampLagS).
 
 #include <string>
 #include <vector>
@@ -111,6 +120,12 @@ double InverseMillsRatioRoot(double r);
 // speed |normal_speed_px_s| (0: decay_s, the limit), for decay_s > 0 and
 // blur_sigma_px >= 0 (0: no blur, lag 0 for any v > 0).
 double TimeSurfaceLagS(double normal_speed_px_s, double decay_s, double blur_sigma_px);
+
+// The lag [s] of the blurred age-ramped event map's minimum behind its
+// newest edge (above): edge normal speed |normal_speed_px_s|, ramp length
+// ramp_s [s] (>= 0), blur sigma [px] (>= 0). ramp_s / 3 at v = 0, 0 without
+// blur or ramp.
+double EventMapRampLagS(double normal_speed_px_s, double ramp_s, double blur_sigma_px);
 
 // TimeSurfaceLagS tabulated once for one decay and blur: kSize speeds
 // log-spaced over [kMinSpeed, kMaxSpeed] px/s, linear in log(speed) between

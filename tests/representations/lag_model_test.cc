@@ -219,6 +219,95 @@ TEST(LagModel, EventMapCentreLagsByHalfItsWindow) {
   EXPECT_EQ(img->at(300, kH / 2), img->at(320, kH / 2));
 }
 
+// profile: age_ramp (and rank_ramp): the EM's band slopes up to its newest
+// edge, so it has one minimum (the flat EM's wide band has none), where the
+// ramp model puts it (EventMapRampLagS: R / 3 behind the newest column for a
+// narrow band, ~2.4 px for 40 columns); with offset_free the minimum is the
+// newest column itself, within a pixel behind the edge at the frame time.
+TEST(LagModel, AgeRampedEventMapHasItsMinimumAtTheNewestEdge) {
+  const StereoRig rig = test::SmallRig(kW, kH);
+  const double sigma = BlurKernelSigmaPx(5, 0.0);
+  for (double v : {30.0, 100.0, 300.0}) {
+    const EventStream s = MovingEdge(v, 340);
+    for (int columns : {3, 10, 40}) {
+      EventMapOptions flat, ramp, rank, of;
+      flat.num_events = ramp.num_events = rank.num_events = of.num_events = columns * kH;
+      ramp.profile = of.profile = "age_ramp";
+      rank.profile = "rank_ramp";
+      of.lag_compensation = "offset_free";
+      EventMap em_flat(rig, CameraSide::kLeft, flat), em_ramp(rig, CameraSide::kLeft, ramp),
+          em_rank(rig, CameraSide::kLeft, rank), em_of(rig, CameraSide::kLeft, of);
+      size_t fed = 0;
+      double of_min_px = 1e30, of_max_px = -1e30;
+      for (int k = 0; k < 5; ++k) {
+        // The edge at x_e, 330 <= x_e < 331: the newest column is 330.
+        const double x_e = 330.0 + k / 5.0;
+        const int64_t t = static_cast<int64_t>(std::llround(x_e / v * 1e9));
+        const size_t upto = s.UpperBound(t);
+        for (EventMap* em : {&em_flat, &em_ramp, &em_rank, &em_of}) em->AddEvents(s.SliceIndex(fed, upto));
+        fed = upto;
+        const auto img_ramp = em_ramp.Build(t), img_rank = em_rank.Build(t), img_of = em_of.Build(t);
+        const auto img_flat = em_flat.Build(t);
+        // The ramp: 255 at the newest column down to 255 / n at the oldest
+        // (n events; one mean event interval after the ramp's zero).
+        const int n = columns * kH;
+        const std::vector<float> pos = em_ramp.BuildPositive(t);
+        EXPECT_FLOAT_EQ(pos[kH / 2 * kW + 330], 255.f);
+        EXPECT_NEAR(pos[kH / 2 * kW + 331 - columns], 255.0 / n, 1e-4);
+        EXPECT_EQ(pos[kH / 2 * kW + 330 - columns], 0.f);  // outside the window
+        // rank_ramp: the same ramp by index. A column's events share one
+        // stamp here, so their ranks split it over 255 / columns by row; the
+        // minimum stays with the age ramp's.
+        for (int x = 331 - columns; x <= 330; ++x)
+          EXPECT_NEAR(img_rank->at(x, kH / 2), img_ramp->at(x, kH / 2), 255.0 / columns) << x;
+        if (columns >= 10) {
+          EXPECT_NEAR(MinimumColumn(*img_rank, 280, 338), MinimumColumn(*img_ramp, 280, 338), 0.5) << columns;
+        }
+        // One minimum where the model puts it: the continuous ramp on the
+        // pixel grid (a column covers [c - 0.5, c + 0.5]: the ramp is a
+        // pixel longer, its step half a pixel ahead of the newest column).
+        const double x_min = MinimumColumn(*img_ramp, 280, 338);
+        const double ramp_s = (columns - 1) / v * n / (n - 1.0);  // the ramp's zero to the newest column
+        const double model_px = v * EventMapRampLagS(v, ramp_s + 1 / v, sigma) - 0.5;
+        EXPECT_NEAR(330.0 - x_min, model_px, 0.25) << columns << " columns at " << v << " px/s";
+        EXPECT_NEAR(em_ramp.ExpectedLagS(v), (x_e - 330.0 + model_px) / v, 1e-9);
+        double m, left, right;
+        img_ramp->Sample(x_min, kH / 2, &m, nullptr, nullptr);
+        img_ramp->Sample(x_min - 1, kH / 2, &left, nullptr, nullptr);
+        img_ramp->Sample(x_min + 1, kH / 2, &right, nullptr, nullptr);
+        EXPECT_GT(left - m, 0.5) << columns;  // strictly lower than a pixel either side
+        EXPECT_GT(right - m, 0.5) << columns;
+        // Offset-free: at the newest column.
+        const double d = x_e - MinimumColumn(*img_of, 280, 338);
+        of_min_px = std::min(of_min_px, d);
+        of_max_px = std::max(of_max_px, d);
+        // The flat EM of a wide band: the same value over its inside (no
+        // unique minimum), 30 of its 40 columns.
+        if (columns == 40) {
+          for (int x = 296; x <= 326; ++x) EXPECT_EQ(img_flat->at(x, kH / 2), img_flat->at(326, kH / 2)) << x;
+          EXPECT_LT(img_ramp->at(326, kH / 2), img_ramp->at(310, kH / 2) - 80);  // the ramp slopes
+        }
+      }
+      const double ramp_s = (columns - 1) / v * columns * kH / (columns * kH - 1.0) + 1 / v;
+      std::printf(
+          "edge %4.0f px/s, %2d columns: age-ramped EM minimum %.2f px behind the newest column (model "
+          "%.2f px); offset-free: [%.2f, %.2f] px behind the edge\n",
+          v, columns, 330.0 - MinimumColumn(*em_ramp.Build(static_cast<int64_t>(std::llround(330.0 / v * 1e9))), 280, 338),
+          v * EventMapRampLagS(v, ramp_s, sigma) - 0.5, of_min_px, of_max_px);
+      EXPECT_GE(of_min_px, -0.05) << columns << " " << v;  // never ahead of the edge
+      // The newest column is up to 0.8 px behind these phases; a long ramp's
+      // trail (nearly 255 a column behind) pulls the bicubic minimum back by
+      // up to 0.3 px more, as the offset-free TS's fast edges.
+      EXPECT_LE(of_max_px, 1.15) << columns << " " << v;
+    }
+  }
+  // The model's limits: R / 3 for a narrow band, ~2.36 px for L = 40 sigma.
+  EXPECT_NEAR(EventMapRampLagS(100.0, 1e-4, 1.0), 1e-4 / 3, 1e-8);
+  EXPECT_NEAR(EventMapRampLagS(0.0, 0.01, 1.0), 0.01 / 3, 1e-12);
+  EXPECT_NEAR(100.0 * EventMapRampLagS(100.0, 0.4, 1.0), 2.3576, 1e-3);
+  EXPECT_EQ(EventMapRampLagS(100.0, 0.4, 0.0), 0.0);
+}
+
 TEST(LagModel, RepresentationsReportTheirLagAndCheckTheOption) {
   const StereoRig rig = test::SmallRig(kW, kH);
   TimeSurfaceOptions to;
@@ -255,9 +344,9 @@ TEST(LagModel, RepresentationsReportTheirLagAndCheckTheOption) {
   EXPECT_NE(why.find("em.lag_compensation"), std::string::npos) << why;
   EXPECT_NE(why.find("stamp: frame"), std::string::npos) << why;
   eo.stamp = "frame";
-  eo.lag_compensation = "offset_free";  // a time surface option only
+  eo.lag_compensation = "offset_free";  // needs a ramp (profile: flat is all 255)
   EXPECT_FALSE(eo.Check(&why));
-  EXPECT_NE(why.find("time surface"), std::string::npos) << why;
+  EXPECT_NE(why.find("no trail"), std::string::npos) << why;
   to.lag_compensation = "offset_free";
   EXPECT_TRUE(to.Check(&why)) << why;
   EXPECT_EQ(TimeSurface(rig, CameraSide::kLeft, to).lag_compensation(), LagCompensation::kOffsetFree);
@@ -292,8 +381,18 @@ TEST(LagModel, RepresentationsReportTheirLagAndCheckTheOption) {
   eo.lag_compensation = "predict_age";  // the EM reads the TS's clock
   EXPECT_TRUE(eo.Check(&why)) << why;
   eo.lag_compensation = "offset_free_predict_age";
+  EXPECT_FALSE(eo.Check(&why));  // profile: flat has no trail
+  EXPECT_NE(why.find("em.lag_compensation"), std::string::npos) << why;
+  EXPECT_NE(why.find("profile: age_ramp"), std::string::npos) << why;
+  eo.profile = "age_ramp";  // a ramp has one
+  EXPECT_TRUE(eo.Check(&why)) << why;
+  eo.profile = "rank_ramp";
+  EXPECT_TRUE(eo.Check(&why)) << why;
+  eo.profile = "sloped";
   EXPECT_FALSE(eo.Check(&why));
-  EXPECT_NE(why.find("time surface"), std::string::npos) << why;
+  EXPECT_NE(why.find("em.profile"), std::string::npos) << why;
+  EXPECT_NE(why.find("age_ramp"), std::string::npos) << why;
+  EXPECT_EQ(EventMapOptions().profile, "flat");
 }
 
 }  // namespace
