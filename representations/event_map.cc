@@ -28,6 +28,13 @@ void Validate(const EventMapOptions& o, std::string* key, std::string* why) {
   } else if (o.profile != "flat" && o.profile != "age_ramp" && o.profile != "rank_ramp") {
     *key = "profile";
     *why = "must be flat, age_ramp or rank_ramp, got '" + o.profile + "'";
+  } else if (!(o.ramp_floor >= 0.0 && o.ramp_floor < 1.0)) {
+    *key = "ramp_floor";
+    *why = "must be in [0, 1), got " + std::to_string(o.ramp_floor);
+  } else if (o.ramp_floor != 0.0 && o.profile == "flat") {
+    *key = "ramp_floor";
+    *why = "is the floor of a ramp profile (age_ramp, rank_ramp); profile: flat has none, got " +
+           std::to_string(o.ramp_floor);
   } else if (LagCompensation l; !ParseLagCompensation(o.lag_compensation, &l)) {
     *key = "lag_compensation";
     *why = "must be one of " + LagCompensationNames() + "; got '" + o.lag_compensation + "'";
@@ -131,6 +138,7 @@ int64_t EventMap::Positive(int64_t t_ns, float* out, Window* window) const {
   // the walk is newest first, so the first value it gets.
   const double span_s = w.n > 1 ? 1e-9 * static_cast<double>(w.t_newest - w.t_oldest) : 0.0;
   const double t0_s = -span_s * static_cast<double>(w.n) / static_cast<double>(std::max<size_t>(1, w.n - 1));
+  const double floor = profile_ == Profile::kFlat ? 1.0 : options_.ramp_floor;
   size_t rank = 0;
   for (size_t k = first; k < count_ && rank < w.n; ++k) {
     const size_t j = (head_ + cap - 1 - k) % cap;
@@ -138,16 +146,14 @@ int64_t EventMap::Positive(int64_t t_ns, float* out, Window* window) const {
     if (t > t_ns) continue;
     float& px = out[ring_idx_[j]];
     if (px == 0.f) {
-      if (profile_ == Profile::kFlat) {
-        px = 255.f;
-      } else if (profile_ == Profile::kRankRamp) {
-        px = static_cast<float>(255.0 * static_cast<double>(w.n - rank) / static_cast<double>(w.n));
-      } else if (span_s > 0) {
+      double r = 1.0;  // flat; one event, or all at one stamp: no ramp
+      if (profile_ == Profile::kRankRamp) {
+        r = static_cast<double>(w.n - rank) / static_cast<double>(w.n);
+      } else if (profile_ == Profile::kAgeRamp && span_s > 0) {
         // (t - t_0) / (t_newest - t_0), times relative to t_newest.
-        px = static_cast<float>(255.0 * (1.0 - 1e-9 * static_cast<double>(t - w.t_newest) / t0_s));
-      } else {
-        px = 255.f;  // one event, or all at one stamp: no ramp
+        r = 1.0 - 1e-9 * static_cast<double>(t - w.t_newest) / t0_s;
       }
+      px = static_cast<float>(255.0 * (floor + (1.0 - floor) * r));
     }
     ++rank;
   }
@@ -182,8 +188,8 @@ double EventMap::ExpectedLagS(double normal_speed_px_s) const {
   // continuous ramp is a pixel longer and steps down half a pixel ahead of
   // the newest column (LagModel.AgeRampedEventMapHasItsMinimumAtTheNewestEdge).
   const double v = std::abs(normal_speed_px_s);
-  if (v == 0) return since_newest_s + EventMapRampLagS(0.0, ramp_s, blur_sigma_px_);
-  return since_newest_s + std::max(0.0, EventMapRampLagS(v, ramp_s + 1 / v, blur_sigma_px_) - 0.5 / v);
+  if (v == 0) return since_newest_s + EventMapRampLagS(0.0, ramp_s, blur_sigma_px_, options_.ramp_floor);
+  return since_newest_s + std::max(0.0, EventMapRampLagS(v, ramp_s + 1 / v, blur_sigma_px_, options_.ramp_floor) - 0.5 / v);
 }
 
 std::shared_ptr<const TrackingImage> EventMap::Build(int64_t t_ns) {

@@ -9,16 +9,19 @@
 //             event's age. A moving edge leaves a band v W px wide (W = the
 //             window's span of event time, v the normal speed) whose inside
 //             is flat: the minimum is undetermined over the band.
-//   age_ramp  255 (t_e - t_0) / (t_newest - t_0): a time surface whose
-//             decay is linear and whose length is the EM's own window,
-//             t_0 = t_oldest - (t_newest - t_oldest) / (n - 1) (one mean
-//             event interval before the oldest of the n events used, so the
-//             oldest holds ~255 / n, not 0); the newest event 255. Along a
-//             moving edge the band slopes up to the newest edge, where the
-//             negative has its minimum (docs/lag.md "The event map").
-//   rank_ramp 255 (n - k) / n for the k-th newest event (k = 0 .. n - 1): the
-//             same ramp by event index instead of time; equal to age_ramp at
-//             a steady event rate, insensitive to bursts in it.
+//   age_ramp  255 (f + (1 - f) r), r = (t_e - t_0) / (t_newest - t_0): a
+//             time surface whose decay is linear and whose length is the
+//             EM's own window, t_0 = t_oldest - (t_newest - t_oldest) /
+//             (n - 1) (one mean event interval before the oldest of the n
+//             events used, so r >= 1 / n > 0); the newest event 255, the
+//             oldest ~255 f. f = option `ramp_floor` in [0, 1) (0: down to
+//             ~0). Along a moving edge the band slopes up to the newest
+//             edge, where the negative has its minimum (docs/lag.md "The
+//             event map"; lag_model.h EventMapRampLagS).
+//   rank_ramp the same with r = (n - k) / n for the k-th newest event
+//             (k = 0 .. n - 1): by event index instead of time; equal to
+//             age_ramp at a steady event rate, blind to bursts in it.
+// ramp_floor must be 0 with flat (it has no ramp).
 // The window is the same in all three (the latest N events: it does not
 // fade when the camera slows, which a time surface does). With a ramp the
 // band has a trail to keep unblurred: lag_compensation offset_free (and
@@ -66,6 +69,7 @@ struct EventMapOptions {
   std::string polarity = "both";  // both | on | off
   std::string stamp = "frame";    // frame | window_middle
   std::string profile = "flat";   // flat | age_ramp | rank_ramp (see above)
+  double ramp_floor = 0.0;        // f in [0, 1): the ramp's oldest value / 255 (see above)
   std::string trigger = "rate";   // rate | every_n (see above)
   // none | predict | warp | warp_point | predict_age (representations/
   // lag_model.h), the modelled lag being t - the window's middle (with a
@@ -87,6 +91,7 @@ struct EventMapOptions {
     v("polarity", s.polarity);
     v("stamp", s.stamp);
     v("profile", s.profile);
+    v("ramp_floor", s.ramp_floor);
     v("trigger", s.trigger);
     v("lag_compensation", s.lag_compensation);
     v("every_n_check", s.every_n_check);

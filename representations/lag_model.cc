@@ -98,20 +98,25 @@ double TimeSurfaceLagS(double normal_speed_px_s, double decay_s, double blur_sig
   return blur_sigma_px / v * a_plus_r;
 }
 
-double EventMapRampLagS(double normal_speed_px_s, double ramp_s, double blur_sigma_px) {
+double EventMapRampLagS(double normal_speed_px_s, double ramp_s, double blur_sigma_px, double floor) {
   CHECK_GE(ramp_s, 0.0);
   CHECK_GE(blur_sigma_px, 0.0);
   const double v = std::abs(normal_speed_px_s);
   if (ramp_s == 0) return 0.0;
-  if (v == 0) return ramp_s / 3;  // the limit: the ramp's weighted mean
+  CHECK(floor >= 0.0 && floor < 1.0) << floor;
+  // v = 0: the limit, the band's weighted mean: (1 - f) R / 6 + f R / 2 over
+  // (1 - f) / 2 + f.
+  if (v == 0) return ramp_s * ((1 - floor) / 6 + floor / 2) / ((1 - floor) / 2 + floor);
   if (blur_sigma_px == 0) return 0.0;
   // I(u) = (1 + u / L) on [-L, 0], 0 elsewhere (u: px from the newest edge,
   // L = v ramp_s); (G * I)'(u) = [Phi((u + L) / s) - Phi(u / s)] / L -
   // phi(u / s) / s, positive at u = -L, negative at u = 0: bisect its root.
   const double L = v * ramp_s, s = blur_sigma_px;
   const auto Phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+  const auto phi = [&](double u) { return std::exp(-0.5 * u * u / (s * s)) / std::sqrt(2.0 * M_PI); };
+  // With a floor f: I = f + (1 - f)(1 + u / L) on [-L, 0], a step f at -L.
   const auto g = [&](double u) {
-    return Phi((u + L) / s) - Phi(u / s) - L / s * std::exp(-0.5 * u * u / (s * s)) / std::sqrt(2.0 * M_PI);
+    return (1 - floor) * (Phi((u + L) / s) - Phi(u / s)) + L / s * (floor * phi(u + L) - phi(u));
   };
   double lo = -L, hi = 0.0;
   for (int i = 0; i < 100 && hi - lo > 1e-9 * L; ++i) {

@@ -125,7 +125,8 @@ double TimeSurfaceLagS(double normal_speed_px_s, double decay_s, double blur_sig
 // newest edge (above): edge normal speed |normal_speed_px_s|, ramp length
 // ramp_s [s] (>= 0), blur sigma [px] (>= 0). ramp_s / 3 at v = 0, 0 without
 // blur or ramp.
-double EventMapRampLagS(double normal_speed_px_s, double ramp_s, double blur_sigma_px);
+// floor f in [0, 1): the ramp f + (1 - f)(1 + u / L) (EventMapOptions::ramp_floor).
+double EventMapRampLagS(double normal_speed_px_s, double ramp_s, double blur_sigma_px, double floor = 0.0);
 
 // TimeSurfaceLagS tabulated once for one decay and blur: kSize speeds
 // log-spaced over [kMinSpeed, kMaxSpeed] px/s, linear in log(speed) between

@@ -301,11 +301,38 @@ TEST(LagModel, AgeRampedEventMapHasItsMinimumAtTheNewestEdge) {
       EXPECT_LE(of_max_px, 1.15) << columns << " " << v;
     }
   }
+  // ramp_floor f: the oldest holds ~255 f, the ramp still slopes to the
+  // newest column, where the minimum stays (blurred: as the model with the
+  // floor says; offset-free: on the newest column).
+  for (const char* lag : {"none", "offset_free"}) {
+    EventMapOptions o;
+    o.num_events = 40 * kH;
+    o.profile = "age_ramp";
+    o.ramp_floor = 0.5;
+    o.lag_compensation = lag;
+    EventMap em(rig, CameraSide::kLeft, o);
+    em.AddEvents(MovingEdge(100.0, 331).All());
+    const int64_t t = static_cast<int64_t>(std::llround(3.3 * 1e9));
+    const int n = 40 * kH;
+    EXPECT_NEAR(em.BuildPositive(t)[kH / 2 * kW + 291], 255.0 * (0.5 + 0.5 / n), 1e-3);
+    const double x_min = MinimumColumn(*em.Build(t), 280, 338);
+    const double model_px = 100.0 * EventMapRampLagS(100.0, 0.39 * n / (n - 1.0) + 0.01, sigma, 0.5) - 0.5;
+    std::printf("ramp_floor 0.5, 40 columns, %s: minimum %.2f px behind the newest column (model %.2f px)\n",
+                lag, 330.0 - x_min, model_px);
+    if (std::string(lag) == "none") {
+      EXPECT_NEAR(330.0 - x_min, model_px, 0.25);
+      EXPECT_NEAR(em.ExpectedLagS(100.0), model_px / 100.0, 1e-9);
+    } else {
+      EXPECT_NEAR(330.0 - x_min, 0.0, 0.35);
+    }
+  }
   // The model's limits: R / 3 for a narrow band, ~2.36 px for L = 40 sigma.
   EXPECT_NEAR(EventMapRampLagS(100.0, 1e-4, 1.0), 1e-4 / 3, 1e-8);
   EXPECT_NEAR(EventMapRampLagS(0.0, 0.01, 1.0), 0.01 / 3, 1e-12);
   EXPECT_NEAR(100.0 * EventMapRampLagS(100.0, 0.4, 1.0), 2.3576, 1e-3);
   EXPECT_EQ(EventMapRampLagS(100.0, 0.4, 0.0), 0.0);
+  EXPECT_NEAR(EventMapRampLagS(0.0, 0.01, 1.0, 0.5), 0.01 * (0.5 / 6 + 0.25) / 0.75, 1e-12);
+  EXPECT_GT(EventMapRampLagS(100.0, 0.4, 1.0, 0.5), EventMapRampLagS(100.0, 0.4, 1.0));  // flatter: further back
 }
 
 TEST(LagModel, RepresentationsReportTheirLagAndCheckTheOption) {
@@ -393,6 +420,16 @@ TEST(LagModel, RepresentationsReportTheirLagAndCheckTheOption) {
   EXPECT_NE(why.find("em.profile"), std::string::npos) << why;
   EXPECT_NE(why.find("age_ramp"), std::string::npos) << why;
   EXPECT_EQ(EventMapOptions().profile, "flat");
+  eo.profile = "age_ramp";
+  eo.ramp_floor = 1.0;  // [0, 1)
+  EXPECT_FALSE(eo.Check(&why));
+  EXPECT_NE(why.find("em.ramp_floor"), std::string::npos) << why;
+  eo.ramp_floor = 0.5;
+  EXPECT_TRUE(eo.Check(&why)) << why;
+  eo.profile = "flat";  // no ramp, no floor
+  eo.lag_compensation = "none";
+  EXPECT_FALSE(eo.Check(&why));
+  EXPECT_NE(why.find("em.ramp_floor"), std::string::npos) << why;
 }
 
 }  // namespace

@@ -84,13 +84,18 @@ TEST(TrackerConfig, UnknownKeysAndBadValuesNameFileAndKey) {
     }
   }
   // Representation blocks are checked against a rig, keys named in full.
-  const TrackerConfig c =
-      TrackerConfig::FromString("representations:\n  em:\n    num_event: 10\n", "my_tracker.yaml");
-  try {
-    c.ValidateRepresentations(StereoRig::Rectified(346, 260, 200, 173, 130, 0.15));
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("representations.em.num_event"), std::string::npos) << e.what();
+  for (const Case& c : {Case{"representations:\n  em:\n    num_event: 10\n", "representations.em.num_event"},
+                        Case{"representations:\n  em:\n    profile: sloped\n", "representations.em.profile"},
+                        Case{"representations:\n  em:\n    profile: flat\n    lag_compensation: offset_free\n",
+                             "representations.em.lag_compensation"}}) {
+    const TrackerConfig t = TrackerConfig::FromString(c.yaml, "my_tracker.yaml");
+    try {
+      t.ValidateRepresentations(StereoRig::Rectified(346, 260, 200, 173, 130, 0.15));
+      ADD_FAILURE() << "accepted: " << c.yaml;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(c.key), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("my_tracker.yaml"), std::string::npos) << e.what();
+    }
   }
 }
 
