@@ -189,7 +189,8 @@ double EventMap::ExpectedLagS(double normal_speed_px_s) const {
   // the newest column (LagModel.AgeRampedEventMapHasItsMinimumAtTheNewestEdge).
   const double v = std::abs(normal_speed_px_s);
   if (v == 0) return since_newest_s + EventMapRampLagS(0.0, ramp_s, blur_sigma_px_, options_.ramp_floor);
-  return since_newest_s + std::max(0.0, EventMapRampLagS(v, ramp_s + 1 / v, blur_sigma_px_, options_.ramp_floor) - 0.5 / v);
+  return since_newest_s +
+         std::max(0.0, EventMapRampLagS(v, ramp_s + 1 / v, blur_sigma_px_, options_.ramp_floor) - 0.5 / v);
 }
 
 std::shared_ptr<const TrackingImage> EventMap::Build(int64_t t_ns) {

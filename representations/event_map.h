@@ -140,7 +140,7 @@ class EventMap : public Representation {
  private:
   // The window of the latest used events with t <= t_ns.
   struct Window {
-    size_t n = 0;                       // events in it
+    size_t n = 0;                        // events in it
     int64_t t_newest = 0, t_oldest = 0;  // their stamps (n > 0)
   };
   // Fills out (zeroed first) with the window at t_ns (values per profile);
@@ -153,8 +153,8 @@ class EventMap : public Representation {
   enum class Profile { kFlat, kAgeRamp, kRankRamp } profile_ = Profile::kFlat;
   double blur_sigma_px_ = 1.0;
   LagCompensation lag_compensation_ = LagCompensation::kNone;
-  Window last_window_;          // of the last Build
-  int64_t last_build_ns_ = 0;   // its time
+  Window last_window_;         // of the last Build
+  int64_t last_build_ns_ = 0;  // its time
   EventRectifier rect_;
   GaussianBlurNegative blur_;
   std::vector<int32_t> ring_idx_;

@@ -59,6 +59,13 @@ variants:
   - {name: lag-em-predict, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: predict}}
   - {name: lag-em-warp, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: warp}}
   - {name: lag-em-predict_age, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: predict_age}}
+  # issue 17: the EM's profile (representations.em.profile, ramp_floor; evtrack's EM4000 default:
+  # age_ramp, ramp_floor 0.25, lag_compensation offset_free)
+  - {name: lag-em-flat, config: ../trackers/em4000.yaml, overrides: {representations.em.profile: flat, representations.em.ramp_floor: 0, representations.em.lag_compensation: none}}
+  - {name: lag-em-age_ramp-blurred, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: none}}
+  - {name: lag-em-age_ramp-floor0, config: ../trackers/em4000.yaml, overrides: {representations.em.ramp_floor: 0}}
+  - {name: lag-em-rank_ramp, config: ../trackers/em4000.yaml, overrides: {representations.em.profile: rank_ramp}}
+  - {name: lag-em-age_ramp-offset_free_predict_age, config: ../trackers/em4000.yaml, overrides: {representations.em.lag_compensation: offset_free_predict_age}}
   # --- on the literal TSEM4000 tracker (lambda_th = 31)
   - {name: L-TSEM4000, config: ../trackers/esvo/tsem4000.yaml}
   - {name: 4-lambda-esvo, config: ../trackers/esvo/tsem4000.yaml, overrides: {policy.lambda_mode: esvo}}

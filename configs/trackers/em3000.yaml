@@ -19,7 +19,8 @@ representations:
     blur_sigma: 0.0
     polarity: both
     stamp: frame        # pose stamped at the frame time
-    profile: flat       # flat (every pixel that fired 255: the paper's EM) | age_ramp (255 at the newest event down to ~0 at the window's oldest, by age) | rank_ramp (the same by event index); representations/event_map.h, docs/lag.md
+    profile: flat     # flat (every pixel that fired 255: the paper's EM) | age_ramp (by the age of its newest event: 255 at the newest, 255 ramp_floor at the window's oldest) | rank_ramp (the same by event index); representations/event_map.h, docs/lag.md (flat kept for EM3000: the age ramp drifted on simu_office_planar in some trials: README "Lag")
+    ramp_floor: 0.0   # [0, 1): with a ramp, the oldest pixel holds 255 ramp_floor (0 with flat)
     trigger: rate       # built at the tracking rate
     every_n_check: event  # with every_n: event (at the N-th new event) | tracking_rate (the original: at most 100/s)
     quantize_8bit: false  # true: the original's 8-bit blurred EM

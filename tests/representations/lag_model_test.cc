@@ -292,7 +292,9 @@ TEST(LagModel, AgeRampedEventMapHasItsMinimumAtTheNewestEdge) {
       std::printf(
           "edge %4.0f px/s, %2d columns: age-ramped EM minimum %.2f px behind the newest column (model "
           "%.2f px); offset-free: [%.2f, %.2f] px behind the edge\n",
-          v, columns, 330.0 - MinimumColumn(*em_ramp.Build(static_cast<int64_t>(std::llround(330.0 / v * 1e9))), 280, 338),
+          v, columns,
+          330.0 -
+              MinimumColumn(*em_ramp.Build(static_cast<int64_t>(std::llround(330.0 / v * 1e9))), 280, 338),
           v * EventMapRampLagS(v, ramp_s, sigma) - 0.5, of_min_px, of_max_px);
       EXPECT_GE(of_min_px, -0.05) << columns << " " << v;  // never ahead of the edge
       // The newest column is up to 0.8 px behind these phases; a long ramp's
@@ -308,17 +310,19 @@ TEST(LagModel, AgeRampedEventMapHasItsMinimumAtTheNewestEdge) {
     EventMapOptions o;
     o.num_events = 40 * kH;
     o.profile = "age_ramp";
-    o.ramp_floor = 0.5;
+    o.ramp_floor = 0.25;
     o.lag_compensation = lag;
     EventMap em(rig, CameraSide::kLeft, o);
     em.AddEvents(MovingEdge(100.0, 331).All());
     const int64_t t = static_cast<int64_t>(std::llround(3.3 * 1e9));
     const int n = 40 * kH;
-    EXPECT_NEAR(em.BuildPositive(t)[kH / 2 * kW + 291], 255.0 * (0.5 + 0.5 / n), 1e-3);
+    EXPECT_NEAR(em.BuildPositive(t)[kH / 2 * kW + 291], 255.0 * (0.25 + 0.75 / n), 1e-3);
     const double x_min = MinimumColumn(*em.Build(t), 280, 338);
-    const double model_px = 100.0 * EventMapRampLagS(100.0, 0.39 * n / (n - 1.0) + 0.01, sigma, 0.5) - 0.5;
-    std::printf("ramp_floor 0.5, 40 columns, %s: minimum %.2f px behind the newest column (model %.2f px)\n",
-                lag, 330.0 - x_min, model_px);
+    const double model_px = 100.0 * EventMapRampLagS(100.0, 0.39 * n / (n - 1.0) + 0.01, sigma, 0.25) - 0.5;
+    std::printf(
+        "ramp_floor 0.25 (evtrack's EM4000 / EM5000), 40 columns, %s: minimum %.2f px behind the newest "
+        "column (model %.2f px)\n",
+        lag, 330.0 - x_min, model_px);
     if (std::string(lag) == "none") {
       EXPECT_NEAR(330.0 - x_min, model_px, 0.25);
       EXPECT_NEAR(em.ExpectedLagS(100.0), model_px / 100.0, 1e-9);
@@ -332,7 +336,8 @@ TEST(LagModel, AgeRampedEventMapHasItsMinimumAtTheNewestEdge) {
   EXPECT_NEAR(100.0 * EventMapRampLagS(100.0, 0.4, 1.0), 2.3576, 1e-3);
   EXPECT_EQ(EventMapRampLagS(100.0, 0.4, 0.0), 0.0);
   EXPECT_NEAR(EventMapRampLagS(0.0, 0.01, 1.0, 0.5), 0.01 * (0.5 / 6 + 0.25) / 0.75, 1e-12);
-  EXPECT_GT(EventMapRampLagS(100.0, 0.4, 1.0, 0.5), EventMapRampLagS(100.0, 0.4, 1.0));  // flatter: further back
+  EXPECT_GT(EventMapRampLagS(100.0, 0.4, 1.0, 0.5),
+            EventMapRampLagS(100.0, 0.4, 1.0));  // flatter: further back
 }
 
 TEST(LagModel, RepresentationsReportTheirLagAndCheckTheOption) {

@@ -84,10 +84,11 @@ TEST(TrackerConfig, UnknownKeysAndBadValuesNameFileAndKey) {
     }
   }
   // Representation blocks are checked against a rig, keys named in full.
-  for (const Case& c : {Case{"representations:\n  em:\n    num_event: 10\n", "representations.em.num_event"},
-                        Case{"representations:\n  em:\n    profile: sloped\n", "representations.em.profile"},
-                        Case{"representations:\n  em:\n    profile: flat\n    lag_compensation: offset_free\n",
-                             "representations.em.lag_compensation"}}) {
+  for (const Case& c :
+       {Case{"representations:\n  em:\n    num_event: 10\n", "representations.em.num_event"},
+        Case{"representations:\n  em:\n    profile: sloped\n", "representations.em.profile"},
+        Case{"representations:\n  em:\n    profile: flat\n    lag_compensation: offset_free\n",
+             "representations.em.lag_compensation"}}) {
     const TrackerConfig t = TrackerConfig::FromString(c.yaml, "my_tracker.yaml");
     try {
       t.ValidateRepresentations(StereoRig::Rectified(346, 260, 200, 173, 130, 0.15));
