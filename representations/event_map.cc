@@ -133,9 +133,10 @@ int64_t EventMap::Positive(int64_t t_ns, float* out, Window* window) const {
   }
   if (window != nullptr) *window = w;
   const int64_t middle = w.n > 0 ? w.t_oldest + (w.t_newest - w.t_oldest) / 2 : t_ns;
-  // The ramps: 255 at the newest event down to 255 / n one step after the
-  // ramp's zero (t_0 or rank n). A pixel keeps its newest event's value:
-  // the walk is newest first, so the first value it gets.
+  // The ramps: r = 1 at the newest event down to 1 / n one step after the
+  // ramp's zero (t_0 or rank n), the value 255 (f + (1 - f) r). A pixel
+  // keeps its newest event's value: the walk is newest first, so the first
+  // value it gets. flat: f = 1, every pixel 255.
   const double span_s = w.n > 1 ? 1e-9 * static_cast<double>(w.t_newest - w.t_oldest) : 0.0;
   const double t0_s = -span_s * static_cast<double>(w.n) / static_cast<double>(std::max<size_t>(1, w.n - 1));
   const double floor = profile_ == Profile::kFlat ? 1.0 : options_.ramp_floor;
@@ -202,7 +203,7 @@ std::shared_ptr<const TrackingImage> EventMap::Build(int64_t t_ns) {
   if (options_.quantize_8bit) RoundNegativeTo8Bit(values.data(), values.size());
   if (LagCompensationOffsetFree(lag_compensation_) && last_window_.n > 0) {
     // A pixel with an event in the window holds >= 255 / n (the ramp's
-    // oldest); half of that tells it from an empty one.
+    // oldest at floor 0); half of that tells it from an empty one.
     OffsetFreeNegative(positive_.data(), values.size(), 0.5f * 255.f / static_cast<float>(last_window_.n),
                        values.data());
   }
