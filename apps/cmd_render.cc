@@ -85,8 +85,11 @@ EVTRACK_REGISTER_COMMAND(
               "DIR/<rep>_<t>_negative.png (the tracking image 255 - G * I) at the rectified\n"
               "resolution, from the left camera's events with t <= start + SECONDS. <t> is SECONDS with\n"
               "trailing zeros removed (0.5, 1, 0.015). --config: a YAML map of the\n"
-              "representation's keys (ts: decay_s, blur_kernel, blur_sigma, polarity,\n"
-              "median_filter; em: num_events, blur_kernel, blur_sigma, polarity, stamp, trigger).",
+              "representation's keys, as under representations.ts / .em in a tracker config\n"
+              "(ts: decay_s, blur_kernel, blur_sigma, polarity, median_filter, quantize_8bit,\n"
+              "lag_compensation; em: num_events, blur_kernel, blur_sigma, polarity, stamp, profile,\n"
+              "ramp_floor, trigger, every_n_check, quantize_8bit, lag_compensation). The offset_free*\n"
+              "lag modes change the negative image (docs/lag.md); the other modes act in the tracker.",
               {"sequence", "rep", "t", "out", "num_events", "config", "dataset", "duration", "seed"},
               &RunRender});
 
