@@ -63,11 +63,14 @@ double OffsetFreeLagS(double normal_speed_px_s, double decay_s) {
 
 namespace {
 
-// phi(a) / Phi(a), stable for very negative a (Phi = erfc(-a / sqrt2) / 2).
+// The standard normal density phi and distribution Phi.
+double NormalPdf(double x) { return std::exp(-0.5 * x * x) / std::sqrt(2.0 * M_PI); }
+double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+// phi(a) / Phi(a), stable for very negative a.
 double MillsRatio(double a) {
   if (a < -30) return -a / (1.0 - 1.0 / (a * a) + 3.0 / (a * a * a * a));  // asymptotic series
-  const double phi = std::exp(-0.5 * a * a) / std::sqrt(2.0 * M_PI);
-  return phi / (0.5 * std::erfc(-a / std::sqrt(2.0)));
+  return NormalPdf(a) / NormalCdf(a);
 }
 
 }  // namespace
@@ -112,11 +115,10 @@ double EventMapRampLagS(double normal_speed_px_s, double ramp_s, double blur_sig
   // L = v ramp_s); (G * I)'(u) = [Phi((u + L) / s) - Phi(u / s)] / L -
   // phi(u / s) / s, positive at u = -L, negative at u = 0: bisect its root.
   const double L = v * ramp_s, s = blur_sigma_px;
-  const auto Phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
-  const auto phi = [&](double u) { return std::exp(-0.5 * u * u / (s * s)) / std::sqrt(2.0 * M_PI); };
   // With a floor f: I = f + (1 - f)(1 + u / L) on [-L, 0], a step f at -L.
   const auto g = [&](double u) {
-    return (1 - floor) * (Phi((u + L) / s) - Phi(u / s)) + L / s * (floor * phi(u + L) - phi(u));
+    return (1 - floor) * (NormalCdf((u + L) / s) - NormalCdf(u / s)) +
+           L / s * (floor * NormalPdf((u + L) / s) - NormalPdf(u / s));
   };
   double lo = -L, hi = 0.0;
   for (int i = 0; i < 100 && hi - lo > 1e-9 * L; ++i) {
