@@ -78,8 +78,8 @@ struct TrackerOptions {
   double max_jump_deg = 10.0;
   double inlier_residual = 200.0;     // r <= this at the solution = inlier (on event evidence; blank = 255)
   double min_inlier_fraction = 0.05;  // of the sampled points, at the solution
-  std::string motion_model =
-      "constant_velocity";  // solvers/vo/motion_model.h: none (last pose, as ESVO) | constant_velocity
+  std::string motion_model = "constant_velocity";  // solvers/vo/motion_model.h: none (last pose, as ESVO) |
+                                                   // constant_velocity | secant_velocity (evtrack's configs)
   // The original's choices (costs/esvo_alignment.h), esvo_batched only:
   std::string loss_weighting = "ceres";  // ceres (residual and Jacobian) | residual_only (the original)
   std::string sampling = "bicubic";      // bicubic (exact derivatives) | bilinear_sobel (the original)

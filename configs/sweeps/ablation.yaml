@@ -34,6 +34,7 @@ variants:
   - {name: 5-float-ts, config: ../trackers/esvo/ts.yaml, overrides: {representations.ts.quantize_8bit: false}}
   - {name: 5-100hz, config: ../trackers/esvo/ts.yaml, overrides: {pipeline.tracking_rate_hz: 100}}
   - {name: 8-const-velocity, config: ../trackers/esvo/ts.yaml, overrides: {tracker.motion_model: constant_velocity}}
+  - {name: 8-secant-velocity, config: ../trackers/esvo/ts.yaml, overrides: {tracker.motion_model: secant_velocity}}
   - {name: 9-reject, config: ../trackers/esvo/ts.yaml, overrides: {tracker.reject: evtrack}}
   - {name: 10-gt-map-2ev, config: ../trackers/esvo/ts.yaml, overrides: {gt_map.min_events_per_pixel: 2}}
   - {name: evtrack-TS, config: ../trackers/ts.yaml}
@@ -46,6 +47,9 @@ variants:
   - {name: lag-ts-predict_age, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: predict_age}}
   - {name: lag-ts-offset_free_predict_age, config: ../trackers/ts.yaml, overrides: {representations.ts.lag_compensation: offset_free_predict_age}}
   - {name: lag-ts-gt-map-depth-frame, config: ../trackers/ts.yaml, overrides: {gt_map.pose_at: depth_frame}}
+  # the motion model (solvers/vo/motion_model.h; evtrack's default: secant_velocity), on evtrack's TS and EM4000
+  - {name: motion-ts-constant_velocity, config: ../trackers/ts.yaml, overrides: {tracker.motion_model: constant_velocity}}
+  - {name: motion-em-constant_velocity, config: ../trackers/em4000.yaml, overrides: {tracker.motion_model: constant_velocity}}
   # --- on the literal EM4000 tracker
   - {name: L-EM4000, config: ../trackers/esvo/em4000.yaml}
   - name: 6-em-at-rate

@@ -19,12 +19,12 @@ representations:
     blur_sigma: 0.0
     polarity: both
     stamp: frame        # pose stamped at the frame time
-    profile: flat     # flat (every pixel that fired 255: the paper's EM) | age_ramp (by the age of its newest event: 255 at the newest, 255 ramp_floor at the window's oldest) | rank_ramp (the same by event index); representations/event_map.h, docs/lag.md (flat kept for EM2000: the age ramp drifted on simu_office_planar in some trials: README "Lag")
-    ramp_floor: 0.0   # [0, 1): with a ramp, the oldest pixel holds 255 ramp_floor (0 with flat)
+    profile: age_ramp # flat (every pixel that fired 255: the paper's EM) | age_ramp (by the age of its newest event: 255 at the newest, 255 ramp_floor at the window's oldest) | rank_ramp (the same by event index); representations/event_map.h, docs/lag.md (age_ramp, ramp_floor 0.25, offset_free chosen by the numbers with the secant motion model: README "Lag", "Motion model")
+    ramp_floor: 0.25  # [0, 1): with a ramp, the oldest pixel holds 255 ramp_floor (0 with flat)
     trigger: rate       # built at the tracking rate
     every_n_check: event  # with every_n: event (at the N-th new event) | tracking_rate (the original: at most 100/s)
     quantize_8bit: false  # true: the original's 8-bit blurred EM
-    lag_compensation: none  # none | predict | warp | warp_point | predict_age (needs stamp: frame); with a ramp profile also offset_free | offset_free_predict | offset_free_predict_age
+    lag_compensation: offset_free  # none | predict | warp | warp_point | predict_age (needs stamp: frame); with a ramp profile also offset_free | offset_free_predict | offset_free_predict_age
 tracker:
   solver: ceres               # ceres (the reference) | lean (the same LM on the 6x6 normal equations: fast)
                               # | esvo_batched (ESVO's scheme: one step per batch); solvers/lean_solver.h
@@ -45,7 +45,7 @@ tracker:
   inlier_residual: 200.0
   max_jump_m: 0.1
   max_jump_deg: 10.0
-  motion_model: constant_velocity   # none (last pose, as ESVO) | constant_velocity
+  motion_model: secant_velocity     # none (last pose, as ESVO) | constant_velocity (the last step again) | secant_velocity (the secant over the last 8 poses, 70 ms: damps the runaway of a weak solve; README "Motion model")
   loss_weighting: ceres       # ceres | residual_only (the original; esvo_batched only)
   sampling: bicubic           # bicubic | bilinear_sobel (the original; esvo_batched only)
   point_pool: visible         # visible | whole_map (the original)

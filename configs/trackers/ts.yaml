@@ -43,7 +43,7 @@ tracker:
   inlier_residual: 200.0
   max_jump_m: 0.1
   max_jump_deg: 10.0
-  motion_model: constant_velocity   # none (last pose, as ESVO) | constant_velocity
+  motion_model: secant_velocity     # none (last pose, as ESVO) | constant_velocity (the last step again) | secant_velocity (the secant over the last 8 poses, 70 ms: damps the runaway of a weak solve; README "Motion model")
   loss_weighting: ceres       # ceres | residual_only (the original; esvo_batched only)
   sampling: bicubic           # bicubic | bilinear_sobel (the original; esvo_batched only)
   point_pool: visible         # visible | whole_map (the original)

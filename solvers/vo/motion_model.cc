@@ -15,17 +15,33 @@ class NoMotionModel : public MotionModel {
   }
 };
 
+// The motion from the history's pose `from` to its newest, scaled to t_ns and
+// applied once more from the newest: T_newest Exp(s Log(T_from^-1 T_newest)),
+// s = (t_ns - t_newest) / (t_newest - t_from). The history has >= 2 poses.
+SE3 ExtrapolateFrom(const PoseHistory& h, size_t from, int64_t t_ns) {
+  const auto& [t1, T1] = h.poses.back();
+  const auto& [t0, T0] = h.poses[from];
+  const SE3 delta = T0.inverse() * T1;  // body-frame motion over (t0, t1]
+  if (t1 - t0 <= 0 || t_ns - t1 == t1 - t0) return T1 * delta;
+  const double s = static_cast<double>(t_ns - t1) / static_cast<double>(t1 - t0);
+  return T1 * SE3::Exp(s * delta.Log());
+}
+
 class ConstantVelocityModel : public MotionModel {
  public:
   std::string name() const override { return "constant_velocity"; }
   SE3 Predict(const PoseHistory& h, const SE3& current, int64_t t_ns) const override {
     if (h.poses.size() < 2) return h.empty() ? current : h.poses.back().second;
-    const auto& [t1, T1] = h.poses[h.poses.size() - 1];
-    const auto& [t0, T0] = h.poses[h.poses.size() - 2];
-    const SE3 delta = T0.inverse() * T1;  // body-frame motion over (t0, t1]
-    if (t1 - t0 <= 0 || t_ns - t1 == t1 - t0) return T1 * delta;
-    const double s = static_cast<double>(t_ns - t1) / static_cast<double>(t1 - t0);
-    return T1 * SE3::Exp(s * delta.Log());
+    return ExtrapolateFrom(h, h.poses.size() - 2, t_ns);
+  }
+};
+
+class SecantVelocityModel : public MotionModel {
+ public:
+  std::string name() const override { return "secant_velocity"; }
+  SE3 Predict(const PoseHistory& h, const SE3& current, int64_t t_ns) const override {
+    if (h.poses.size() < 2) return h.empty() ? current : h.poses.back().second;
+    return ExtrapolateFrom(h, 0, t_ns);
   }
 };
 
@@ -35,6 +51,7 @@ using Registry = NamedRegistry<MotionModelFactory>;
 void RegisterBuiltinMotionModels(Registry* r) {
   r->Register("none", [] { return std::make_unique<NoMotionModel>(); });
   r->Register("constant_velocity", [] { return std::make_unique<ConstantVelocityModel>(); });
+  r->Register("secant_velocity", [] { return std::make_unique<SecantVelocityModel>(); });
 }
 
 Registry& GetRegistry() {

@@ -22,6 +22,8 @@ representations:
     blur_kernel: 5
     blur_sigma: 0.0
     polarity: both
+    profile: flat                # every pixel that fired 255 (the original's binary event map)
+    ramp_floor: 0.0
     stamp: window_middle         # cur_.t_ = (first + last event) / 2
     trigger: every_n              # solves when N new events arrived (Tracking.cpp:275)
     every_n_check: tracking_rate  # checked inside the 100 Hz loop (Tracking.cpp:243, 422): at most 100 solves/s

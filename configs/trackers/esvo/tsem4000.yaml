@@ -23,6 +23,8 @@ representations:
     blur_kernel: 5
     blur_sigma: 0.0
     polarity: both
+    profile: flat                # every pixel that fired 255 (the original's binary event map)
+    ramp_floor: 0.0
     stamp: frame                 # TSEM stamps the TS time
     trigger: rate                 # on the TS cadence
     every_n_check: tracking_rate  # (read only with trigger: every_n) as the EM configs
