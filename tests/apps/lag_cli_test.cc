@@ -52,7 +52,12 @@ TEST(LagCli, PredictRemovesMostOfTheFittedLagOfTheTsTracker) {
   const char* modes[3] = {"none", "predict", "offset_free_predict_age"};
   for (int k = 0; k < 3; ++k) {
     const std::string out = dir + "/" + modes[k];
-    r = RunEvtrack("track --config " + TsConfig(modes[k]) + " --sequence " + sim +
+    // The lag modes compared as lag.yaml measured them, with constant_velocity
+    // (the default before the secant; README "Lag"): the motion model is not
+    // what this test is about, and the secant moves each mode's seed-1 figure
+    // by ~1 ms (offset_free_predict_age 3.2 ms here with it; its 3-trial mean
+    // in motion_model.yaml, 2.0 ms, is the goal's figure).
+    r = RunEvtrack("track --config " + TsConfig(modes[k], "constant_velocity") + " --sequence " + sim +
                    " --map gt --seed 1 --out " + out);
     ASSERT_EQ(r.code, 0) << r.out;
     r = RunEvtrack("eval --gt " + sim + "/groundtruth.txt --est " + out +
