@@ -3,7 +3,8 @@
 # built-in sequence with the ground-truth map (tracking only). Reduced: 3 s, 3 trials
 # (`evtrack sweep --config configs/sweeps/motion_model.yaml --out DIR`); the 10-s runs are
 # motion_model_goals.yaml. Each variant sets the motion model (and the EM keys it compares), so it
-# does not depend on the trackers' defaults; every other key is the tracker config's.
+# does not depend on the trackers' defaults; every other key is the tracker config's. EM2000-flat /
+# EM3000-flat: the paper's flat EM (their default before the secant; now age_ramp as EM4000 / EM5000).
 name: motion_model
 trials: 3
 seed: 1
@@ -20,10 +21,10 @@ sequences:
 variants:
   - {name: TS-cv, config: ../trackers/ts.yaml, overrides: {tracker.motion_model: constant_velocity}}
   - {name: TS-secant, config: ../trackers/ts.yaml, overrides: {tracker.motion_model: secant_velocity}}
-  - {name: EM2000-cv, config: ../trackers/em2000.yaml, overrides: {tracker.motion_model: constant_velocity}}
-  - {name: EM2000-secant, config: ../trackers/em2000.yaml, overrides: {tracker.motion_model: secant_velocity}}
-  - {name: EM3000-cv, config: ../trackers/em3000.yaml, overrides: {tracker.motion_model: constant_velocity}}
-  - {name: EM3000-secant, config: ../trackers/em3000.yaml, overrides: {tracker.motion_model: secant_velocity}}
+  - {name: EM2000-flat-cv, config: ../trackers/em2000.yaml, overrides: {tracker.motion_model: constant_velocity, representations.em.profile: flat, representations.em.lag_compensation: none, representations.em.ramp_floor: 0}}
+  - {name: EM2000-flat-secant, config: ../trackers/em2000.yaml, overrides: {tracker.motion_model: secant_velocity, representations.em.profile: flat, representations.em.lag_compensation: none, representations.em.ramp_floor: 0}}
+  - {name: EM3000-flat-cv, config: ../trackers/em3000.yaml, overrides: {tracker.motion_model: constant_velocity, representations.em.profile: flat, representations.em.lag_compensation: none, representations.em.ramp_floor: 0}}
+  - {name: EM3000-flat-secant, config: ../trackers/em3000.yaml, overrides: {tracker.motion_model: secant_velocity, representations.em.profile: flat, representations.em.lag_compensation: none, representations.em.ramp_floor: 0}}
   - {name: EM4000-cv, config: ../trackers/em4000.yaml, overrides: {tracker.motion_model: constant_velocity}}
   - {name: EM4000-secant, config: ../trackers/em4000.yaml, overrides: {tracker.motion_model: secant_velocity}}
   - {name: EM5000-cv, config: ../trackers/em5000.yaml, overrides: {tracker.motion_model: constant_velocity}}

@@ -11,10 +11,10 @@ sequences:
 variants:
   - {name: TS-cv, config: ../trackers/ts.yaml, overrides: {tracker.motion_model: constant_velocity}}
   - {name: TS-secant, config: ../trackers/ts.yaml, overrides: {tracker.motion_model: secant_velocity}}
-  - {name: EM2000-cv, config: ../trackers/em2000.yaml, overrides: {tracker.motion_model: constant_velocity}}
-  - {name: EM2000-secant, config: ../trackers/em2000.yaml, overrides: {tracker.motion_model: secant_velocity}}
-  - {name: EM3000-cv, config: ../trackers/em3000.yaml, overrides: {tracker.motion_model: constant_velocity}}
-  - {name: EM3000-secant, config: ../trackers/em3000.yaml, overrides: {tracker.motion_model: secant_velocity}}
+  - {name: EM2000-flat-cv, config: ../trackers/em2000.yaml, overrides: {tracker.motion_model: constant_velocity, representations.em.profile: flat, representations.em.lag_compensation: none, representations.em.ramp_floor: 0}}
+  - {name: EM2000-flat-secant, config: ../trackers/em2000.yaml, overrides: {tracker.motion_model: secant_velocity, representations.em.profile: flat, representations.em.lag_compensation: none, representations.em.ramp_floor: 0}}
+  - {name: EM3000-flat-cv, config: ../trackers/em3000.yaml, overrides: {tracker.motion_model: constant_velocity, representations.em.profile: flat, representations.em.lag_compensation: none, representations.em.ramp_floor: 0}}
+  - {name: EM3000-flat-secant, config: ../trackers/em3000.yaml, overrides: {tracker.motion_model: secant_velocity, representations.em.profile: flat, representations.em.lag_compensation: none, representations.em.ramp_floor: 0}}
   - {name: EM4000-cv, config: ../trackers/em4000.yaml, overrides: {tracker.motion_model: constant_velocity}}
   - {name: EM4000-secant, config: ../trackers/em4000.yaml, overrides: {tracker.motion_model: secant_velocity}}
   - {name: EM5000-cv, config: ../trackers/em5000.yaml, overrides: {tracker.motion_model: constant_velocity}}
