@@ -6,8 +6,10 @@
 # (README, "Sliding-window estimation": the secant and the window's
 # weak-direction feedback.) TS_window takes the new frame from its own
 # prediction (prediction: window), so the motion model reaches it only through
-# TS_window_odometry (prediction: odometry) and the frames before the window
-# is full.
+# the odometry's prediction, at which the map points are sampled and the lag
+# compensation is taken, and the frames before the window is full;
+# TS_window_odometry (prediction: odometry) starts the new frame there. TS_window_k10_odometry: the one extra idea for the jitter goal with
+# the secant (a 10-frame window started at the odometry's secant prediction).
 name: window_motion_model
 trials: 2
 seed: 1
@@ -29,5 +31,8 @@ variants:
   - name: TS_window_odometry_cv
     config: ../trackers/ts_window.yaml
     overrides: {tracker.solver: lean, estimator.prediction: odometry, tracker.motion_model: constant_velocity}
+  - name: TS_window_k10_odometry
+    config: ../trackers/ts_window.yaml
+    overrides: {tracker.solver: lean, estimator.window: 10, estimator.prediction: odometry}
 failed_lost_fraction: 0.1
 eval: {align: se3, assoc: unique, max_dt_s: 0.02, rpe_delta_s: 0.1}
