@@ -17,13 +17,14 @@ class NoMotionModel : public MotionModel {
 
 // The motion from the history's pose `from` to its newest, scaled to t_ns and
 // applied once more from the newest: T_newest Exp(s Log(T_from^-1 T_newest)),
-// s = (t_ns - t_newest) / (t_newest - t_from). The history has >= 2 poses.
-SE3 ExtrapolateFrom(const PoseHistory& h, size_t from, int64_t t_ns) {
+// s = (t_ns - t_newest) / (span_scale (t_newest - t_from)). The history has
+// >= 2 poses.
+SE3 ExtrapolateFrom(const PoseHistory& h, size_t from, int64_t t_ns, double span_scale = 1.0) {
   const auto& [t1, T1] = h.poses.back();
   const auto& [t0, T0] = h.poses[from];
   const SE3 delta = T0.inverse() * T1;  // body-frame motion over (t0, t1]
-  if (t1 - t0 <= 0 || t_ns - t1 == t1 - t0) return T1 * delta;
-  const double s = static_cast<double>(t_ns - t1) / static_cast<double>(t1 - t0);
+  if (t1 - t0 <= 0 || (span_scale == 1.0 && t_ns - t1 == t1 - t0)) return T1 * delta;
+  const double s = static_cast<double>(t_ns - t1) / (span_scale * static_cast<double>(t1 - t0));
   return T1 * SE3::Exp(s * delta.Log());
 }
 
@@ -41,7 +42,13 @@ class SecantVelocityModel : public MotionModel {
   std::string name() const override { return "secant_velocity"; }
   SE3 Predict(const PoseHistory& h, const SE3& current, int64_t t_ns) const override {
     if (h.poses.size() < 2) return h.empty() ? current : h.poses.back().second;
-    return ExtrapolateFrom(h, 0, t_ns);
+    // With fewer than kCapacity poses (after a restart) the missing ones count
+    // as standing still: the displacement over the poses held is spread over
+    // the full history's span, so a pose's error always enters the prediction
+    // with the gain 1 + 1 / (kCapacity - 1).
+    const double span_scale =
+        static_cast<double>(PoseHistory::kCapacity - 1) / static_cast<double>(h.poses.size() - 1);
+    return ExtrapolateFrom(h, 0, t_ns, span_scale);
   }
 };
 

@@ -8,18 +8,24 @@
 //                      exactly on a uniform tick grid: no Exp/Log then);
 //   secant_velocity    the same with the secant over the whole history:
 //                      T_k = T_{k-1} Exp(s Log(T_{k-n}^-1 T_{k-1})),
-//                      s = (t_k - t_{k-1}) / (t_{k-1} - t_{k-n}), n the poses
-//                      held (up to kCapacity = 8: 70 ms at 100 Hz; fewer
-//                      right after a restart, down to constant_velocity's
-//                      two). evtrack's default (README "Motion model").
+//                      s = (t_k - t_{k-1}) / ((t_{k-1} - t_{k-n}) (N - 1) / (n - 1)),
+//                      n the poses held, N = kCapacity = 8 (70 ms at 100 Hz):
+//                      the velocity of the last 70 ms; right after a restart
+//                      (n < N) the missing poses count as standing still, so
+//                      the velocity builds up over the first N - 1 frames.
+//                      evtrack's default (README "Lag", "The motion model").
 // Why the secant: a frame's error e in the newest pose enters the next
 // prediction as e (1 + s) with constant_velocity (the step is repeated), but
-// as e (1 + s / (n - 1)) with the secant. Where the image barely constrains
-// a direction (a flat cost after the camera slows, the weak ty / rx mode of a
-// planar scene) the solve leaves the prediction almost as it is there, so with
+// as e (1 + s / (N - 1)) with the secant, for every n: also right after a
+// restart, where a track is most fragile (the secant of the n poses held
+// alone would be constant_velocity again at n = 2). Where the image barely
+// constrains a direction (a flat cost after the camera slows, the weak ty /
+// rx mode of a planar scene) the solve leaves the prediction almost as it is
+// there, so with
 // constant_velocity each frame's error is added to the velocity again and the
 // track runs away at a constant or growing speed while every per-frame check
-// passes (measured: README "Motion model"); the secant damps it (n - 1)-fold.
+// passes (measured: README "Lag", "The motion model"); the secant damps it
+// (N - 1)-fold.
 // The history holds the poses (rectified left camera) of the frames tracked
 // since the last restart, oldest first; it is empty right after a restart,
 // so a model then returns the restart pose.

@@ -64,19 +64,31 @@ TEST(MotionModel, SecantDampsTheNewestPosesErrorSevenfold) {
   EXPECT_LT((d_secant - (1.0 + 1.0 / 7.0) * e).norm(), 1e-12);
 }
 
-TEST(MotionModel, SecantOverTwoPosesIsConstantVelocityAndOnePoseHoldsIt) {
-  Vector6d xi;
-  xi << -0.1, 0.25, 0.05, 0.2, -0.4, 0.1;
-  PoseHistory h = ConstantTwist(xi, 2);
-  h.poses.back().second = h.poses.back().second * SE3::Exp(Vector6d::Constant(1e-3));  // not a constant twist
-  const int64_t t = h.poses.back().first + 3 * kTickNs / 2;
-  const auto cv = CreateMotionModel("constant_velocity");
+TEST(MotionModel, SecantAfterARestartCountsTheMissingPosesAsStandingStill) {
+  // n < 8 poses after a restart: the displacement over the n poses held,
+  // spread over the full history's 7 ticks, so the velocity builds up and a
+  // pose's error enters the prediction with the gain 8/7 for every n
+  // (constant_velocity's 2 at n = 2).
   const auto secant = CreateMotionModel("secant_velocity");
-  EXPECT_LT(PoseError(cv->Predict(h, SE3(), t), secant->Predict(h, SE3(), t)), 1e-12);
-  // One pose (right after a restart): that pose; none: the current pose.
+  for (int n = 2; n <= PoseHistory::kCapacity; ++n) {
+    PoseHistory h;
+    for (int k = 0; k < n; ++k)
+      h.Push(k * kTickNs, SE3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.002 * k, 0, 0)));
+    const int64_t t = h.poses.back().first + kTickNs;
+    const double x_newest = 0.002 * (n - 1);
+    // 2 mm per tick over n - 1 ticks, spread over 7.
+    EXPECT_NEAR(secant->Predict(h, SE3(), t).translation().x() - x_newest, 0.002 * (n - 1) / 7.0, 1e-15) << n;
+    const Eigen::Vector3d clean = secant->Predict(h, SE3(), t).translation();
+    const Eigen::Vector3d e(0.0, 0.001, 0.0);
+    h.poses.back().second = SE3(Eigen::Quaterniond::Identity(), h.poses.back().second.translation() + e);
+    EXPECT_LT((secant->Predict(h, SE3(), t).translation() - clean - (1.0 + 1.0 / 7.0) * e).norm(), 1e-12)
+        << n;
+  }
+  // One pose (the restart pose): that pose; none: the current pose.
+  const SE3 T(Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY())), Eigen::Vector3d(1, 0, 2));
   PoseHistory one;
-  one.Push(0, h.poses.back().second);
-  EXPECT_LT(PoseError(secant->Predict(one, SE3(), kTickNs), h.poses.back().second), 1e-15);
+  one.Push(0, T);
+  EXPECT_LT(PoseError(secant->Predict(one, SE3(), kTickNs), T), 1e-15);
   const SE3 current(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1, 2, 3));
   EXPECT_LT(PoseError(secant->Predict(PoseHistory(), current, kTickNs), current), 1e-15);
 }
