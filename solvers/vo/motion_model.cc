@@ -23,9 +23,9 @@ SE3 ExtrapolateFrom(const PoseHistory& h, size_t from, int64_t t_ns, double span
   const auto& [t1, T1] = h.poses.back();
   const auto& [t0, T0] = h.poses[from];
   const SE3 delta = T0.inverse() * T1;  // body-frame motion over (t0, t1]
-  if (t1 - t0 <= 0 || (span_scale == 1.0 && t_ns - t1 == t1 - t0)) return T1 * delta;
+  if (t1 - t0 <= 0) return T1 * delta;
   const double s = static_cast<double>(t_ns - t1) / (span_scale * static_cast<double>(t1 - t0));
-  return T1 * SE3::Exp(s * delta.Log());
+  return s == 1.0 ? T1 * delta : T1 * SE3::Exp(s * delta.Log());  // s = 1: no Exp / Log
 }
 
 class ConstantVelocityModel : public MotionModel {
