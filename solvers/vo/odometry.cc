@@ -56,7 +56,7 @@ Odometry::Odometry(const Sequence& seq, const TrackerConfig& config, const Odome
       throw Error(config_.file + ": " +
                   KeyError("representations." + r->name() + ".lag_compensation",
                            "needs a motion model that predicts motion (tracker.motion_model: "
-                           "constant_velocity), not 'none'"));
+                           "secant_velocity or constant_velocity), not 'none'"));
   if (config_.tracker.solver == TrackerSolverName(TrackerSolver::kLean))
     linearizer_ = std::make_unique<Tracker>(config_.tracker);
   {
